@@ -1,0 +1,1 @@
+//! The MFNP policy: candidate selection, target confirmation, stair decision

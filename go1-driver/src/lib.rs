@@ -1,0 +1,1 @@
+//! The Unitree Go1 high-level UDP protocol and the safe 500 Hz driver

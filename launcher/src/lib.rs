@@ -1,0 +1,1 @@
+//! The mfnp launcher: runs and supervises the process graph, runs evaluations

@@ -1,0 +1,1 @@
+//! Frame sources, segmentation backends and stair detection

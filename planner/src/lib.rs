@@ -1,0 +1,1 @@
+//! Fast marching, frontier candidates, local policy and the real-time control loop

@@ -1,0 +1,1 @@
+//! The multi-floor ObjectNav simulator, Go1 emulator, episodes and metrics
