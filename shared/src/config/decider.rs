@@ -1,0 +1,171 @@
+//! `[decider]`: the MFNP policy and its LLM/VLM servers.
+
+use serde::{Deserialize, Serialize};
+
+use super::Problems;
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct DeciderConfig {
+    /// Turn the stair (floor change) policy off for the single-floor baseline.
+    pub stair_policy: bool,
+    pub stair: StairPolicyConfig,
+    /// Weight of the frontier size against its distance, S = B - alpha * D.
+    pub alpha: f32,
+    /// Re-select the exploration goal every N steps.
+    pub replan_every: u32,
+    /// Weight of the segmentation in C = beta * P_seg + (1 - beta) * P_vlm.
+    pub beta: f32,
+    /// Accept a detection when C reaches this.
+    pub confirm_threshold: f32,
+    /// Minimum target cells in the map before a detection counts.
+    pub min_target_cells: u32,
+    pub llm: LlmConfig,
+    pub vlm: LlmConfig,
+}
+
+impl Default for DeciderConfig {
+    fn default() -> Self {
+        Self {
+            stair_policy: true,
+            stair: StairPolicyConfig::default(),
+            alpha: 10.0,
+            replan_every: 10,
+            beta: 0.5,
+            confirm_threshold: 0.6,
+            min_target_cells: 4,
+            llm: LlmConfig::default(),
+            vlm: LlmConfig { timeout_ms: 5000, ..LlmConfig::default() },
+        }
+    }
+}
+
+/// N = w1 f(t) + w2 O_explored/O_total + w3 (1 - E_t) + w4 P_LLM, compared with `threshold`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct StairPolicyConfig {
+    pub w_time: f32,
+    pub w_objects: f32,
+    pub w_explored: f32,
+    pub w_llm: f32,
+    pub threshold: f32,
+    /// No floor change in the first / last steps of an episode.
+    pub min_step: u32,
+    pub margin_end: u32,
+    /// Window of the explored-area growth E_t.
+    pub growth_window: u32,
+    /// Give up a floor change after this many steps and cool down.
+    pub timeout_steps: u32,
+    pub cooldown_steps: u32,
+}
+
+impl Default for StairPolicyConfig {
+    fn default() -> Self {
+        Self {
+            w_time: 0.25,
+            w_objects: 0.25,
+            w_explored: 0.25,
+            w_llm: 0.25,
+            threshold: 0.6,
+            min_step: 150,
+            margin_end: 200,
+            growth_window: 10,
+            timeout_steps: 200,
+            cooldown_steps: 50,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ServerKind {
+    LlamaCpp,
+    Vllm,
+    Ollama,
+}
+
+/// An OpenAI-compatible chat-completions server. An empty `url` means none: the decider uses its
+/// embedded co-occurrence prior instead (and says so).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct LlmConfig {
+    pub url: String,
+    pub model: String,
+    pub kind: ServerKind,
+    /// Environment variable that holds the API key (never logged).
+    pub api_key_env: String,
+    /// File that holds the API key, if the variable is unset.
+    pub api_key_file: String,
+    pub connect_timeout_ms: u64,
+    pub timeout_ms: u64,
+    pub retries: u32,
+    /// Consecutive failures that open the circuit breaker.
+    pub breaker_failures: u32,
+    pub breaker_cooldown_ms: u64,
+}
+
+impl Default for LlmConfig {
+    fn default() -> Self {
+        Self {
+            url: String::new(),
+            model: "qwen2".into(),
+            kind: ServerKind::LlamaCpp,
+            api_key_env: "MFNP_LLM_API_KEY".into(),
+            api_key_file: String::new(),
+            connect_timeout_ms: 1000,
+            timeout_ms: 10_000,
+            retries: 1,
+            breaker_failures: 3,
+            breaker_cooldown_ms: 30_000,
+        }
+    }
+}
+
+impl LlmConfig {
+    fn check(&self, key: &str, p: &mut Problems) {
+        if !self.url.is_empty() && !self.url.starts_with("http://") && !self.url.starts_with("https://") {
+            p.add(&format!("{key}.url"), "must start with http:// or https:// (or be empty)");
+        }
+        if self.connect_timeout_ms == 0 || self.connect_timeout_ms > self.timeout_ms {
+            p.add(&format!("{key}.connect_timeout_ms"), "must be > 0 and <= timeout_ms");
+        }
+        if self.timeout_ms > 120_000 {
+            p.add(&format!("{key}.timeout_ms"), "must be <= 120000");
+        }
+        if self.retries > 10 {
+            p.add(&format!("{key}.retries"), "must be <= 10");
+        }
+        if self.breaker_failures == 0 {
+            p.add(&format!("{key}.breaker_failures"), "must be >= 1");
+        }
+    }
+}
+
+impl DeciderConfig {
+    pub(super) fn check(&self, p: &mut Problems) {
+        let s = &self.stair;
+        for (k, v) in [
+            ("decider.stair.w_time", s.w_time),
+            ("decider.stair.w_objects", s.w_objects),
+            ("decider.stair.w_explored", s.w_explored),
+            ("decider.stair.w_llm", s.w_llm),
+        ] {
+            p.range(k, v as f64, 0.0, 10.0);
+        }
+        p.range("decider.stair.threshold", s.threshold as f64, 0.0, 40.0);
+        if s.growth_window == 0 {
+            p.add("decider.stair.growth_window", "must be >= 1");
+        }
+        if s.timeout_steps == 0 {
+            p.add("decider.stair.timeout_steps", "must be >= 1");
+        }
+        p.range("decider.alpha", self.alpha as f64, 0.0, 1000.0);
+        if self.replan_every == 0 {
+            p.add("decider.replan_every", "must be >= 1");
+        }
+        p.range("decider.beta", self.beta as f64, 0.0, 1.0);
+        p.range("decider.confirm_threshold", self.confirm_threshold as f64, 0.0, 1.0);
+        self.llm.check("decider.llm", p);
+        self.vlm.check("decider.vlm", p);
+    }
+}

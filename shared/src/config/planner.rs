@@ -1,0 +1,59 @@
+//! `[planner]`: the real-time control loop and its planning parameters.
+
+use serde::{Deserialize, Serialize};
+
+use super::Problems;
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PlannerConfig {
+    /// Real-time loop rate.
+    pub rate_hz: f32,
+    /// How long a command stays valid (the driver's deadman uses it).
+    pub cmd_valid_ms: u64,
+    /// Maps or poses older than this are stale: stand still.
+    pub stale_ms: u64,
+    pub robot_radius_m: f32,
+    /// Extra clearance added to the radius when inflating obstacles.
+    pub clearance_m: f32,
+    /// Stop this close to an object goal.
+    pub stop_radius_m: f32,
+    /// Velocity limits (trot); the stair gait limits are the Go1's own.
+    pub max_vx: f32,
+    pub max_vy: f32,
+    pub max_yaw_rate: f32,
+}
+
+impl Default for PlannerConfig {
+    fn default() -> Self {
+        Self {
+            rate_hz: 20.0,
+            cmd_valid_ms: 150,
+            stale_ms: 1000,
+            robot_radius_m: 0.18,
+            clearance_m: 0.05,
+            stop_radius_m: 0.25,
+            max_vx: 0.6,
+            max_vy: 0.3,
+            max_yaw_rate: 1.2,
+        }
+    }
+}
+
+impl PlannerConfig {
+    pub(super) fn check(&self, p: &mut Problems) {
+        p.range("planner.rate_hz", self.rate_hz as f64, 1.0, 500.0);
+        if !(20..=1000).contains(&self.cmd_valid_ms) {
+            p.add("planner.cmd_valid_ms", "must be 20..=1000");
+        }
+        if self.stale_ms < 50 {
+            p.add("planner.stale_ms", "must be >= 50");
+        }
+        p.range("planner.robot_radius_m", self.robot_radius_m as f64, 0.05, 1.0);
+        p.range("planner.clearance_m", self.clearance_m as f64, 0.0, 1.0);
+        p.range("planner.stop_radius_m", self.stop_radius_m as f64, 0.05, 2.0);
+        p.range("planner.max_vx", self.max_vx as f64, 0.0, 1.5);
+        p.range("planner.max_vy", self.max_vy as f64, 0.0, 1.0);
+        p.range("planner.max_yaw_rate", self.max_yaw_rate as f64, 0.0, 4.0);
+    }
+}

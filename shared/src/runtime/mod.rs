@@ -1,0 +1,16 @@
+//! Runtime helpers every process uses: iceoryx2 nodes and ports under the configured prefix,
+//! tracing, signals, systemd notification and the monotonic clock.
+
+mod clock;
+mod logging;
+mod node;
+mod ports;
+mod shutdown;
+mod systemd;
+
+pub use clock::*;
+pub use logging::*;
+pub use node::*;
+pub use ports::*;
+pub use shutdown::*;
+pub use systemd::*;
