@@ -1,1 +1,24 @@
-//! The MFNP policy: candidate selection, target confirmation, stair decision
+//! The MFNP policy: candidate selection, target confirmation, stair decision.
+//!
+//! Library part of the decider. Everything except [`llm`] is pure logic on plain inputs (step
+//! numbers, points, counts): no clock, no I/O, so it runs the same in lockstep evaluation and in
+//! real time. [`llm`] talks to the LLM/VLM servers on worker threads; the control path only
+//! polls it and falls back to the prior when no answer is there.
+//!
+//! * [`stair_policy`]: the floor-change score N and its gating.
+//! * [`growth`]: E_t from the explored-area history.
+//! * [`inter_floor`]: the state machine that goes up or down a flight of stairs.
+//! * [`candidates`]: frontier choice, >90 % exclusion, repeated-selection detection.
+//! * [`target`]: target evidence + VLM double-check fusion.
+//! * [`prior`]: the hand-written object co-occurrence prior (not an LLM).
+
+pub mod candidates;
+pub mod geom;
+pub mod growth;
+pub mod inter_floor;
+pub mod llm;
+pub mod prior;
+pub mod stair_policy;
+pub mod target;
+
+pub use geom::Point2;

@@ -1,1 +1,3 @@
-//! The Unitree Go1 high-level UDP protocol and the safe 500 Hz driver
+//! The Unitree Go1 high-level UDP protocol and the safe 500 Hz driver.
+pub mod protocol;
+pub mod safety;

@@ -1,1 +1,9 @@
-//! Frame sources, segmentation backends and stair detection
+//! Perception: frame sources (the simulator, a recording, a real camera later), segmentation
+//! backends, sanitising of bad input, and the process that publishes `camera/frame` zero-copy.
+
+mod process;
+pub mod sanitize;
+pub mod source;
+pub mod test_pattern;
+
+pub use process::run;

@@ -1,1 +1,20 @@
-//! Fast marching, frontier candidates, local policy and the real-time control loop
+//! Planner algorithm library for the MFNP navigation controller: fast marching distance
+//! fields, obstacle/goal inflation, frontier candidates scored S = B - alpha * D, the local
+//! policy (discrete Habitat actions and continuous Go1 velocity commands) and collision /
+//! stuck handling. The real-time control loop lives in its own module next to these.
+//!
+//! Grid convention used throughout: row-major u8 channels, cell (r, c) at `r * cols + c`,
+//! 5 cm cells. Continuous positions are (x = column, y = row) in cells with cell (r, c)
+//! covering [c, c+1) x [r, r+1); headings are `atan2(d_row, d_col)`. With rows growing along
+//! world +y this is the usual counter-clockwise yaw, so TURN_LEFT adds +30 deg.
+
+pub mod collision;
+pub mod fmm;
+pub mod fmm_cli;
+pub mod frontier;
+pub mod grid;
+pub mod inflate;
+pub mod local_policy;
+
+/// Map cell size in metres.
+pub const CELL_SIZE_M: f32 = 0.05;

@@ -13,6 +13,8 @@ pub enum FrameSourceKind {
     Replay,
     /// A real RGB-D camera: not supported yet; the process says so at startup.
     Camera,
+    /// A synthetic scene (floor, a wall, one object) at `sim.frame_rate_hz`, for wiring tests.
+    TestPattern,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

@@ -5,6 +5,7 @@ mod clock;
 mod logging;
 mod node;
 mod ports;
+mod process;
 mod shutdown;
 mod systemd;
 
@@ -12,5 +13,6 @@ pub use clock::*;
 pub use logging::*;
 pub use node::*;
 pub use ports::*;
+pub use process::*;
 pub use shutdown::*;
 pub use systemd::*;

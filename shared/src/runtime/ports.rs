@@ -3,6 +3,7 @@
 //! Large payloads are written in place in the loaned shared-memory sample
 //! ([`Outlet::publish_in_place`]); nothing multi-megabyte is ever built on the stack.
 
+use std::cell::Cell;
 use std::fmt::Debug;
 use std::time::{Duration, Instant};
 
@@ -130,10 +131,11 @@ impl<T: PlainData> Outlet<T> {
         Ok(Self { publisher, notifier, spec, sent: 0, failures: 0 })
     }
 
-    /// Loans a sample, lets `fill` write it in place, sends it and wakes the receivers.
-    /// `fill` sees whatever the chunk held before (an earlier message or zeros) and must write
-    /// every field the receivers read. Returns false (and counts) if the loan or send failed.
-    pub fn publish_in_place(&mut self, fill: impl FnOnce(&mut T)) -> bool {
+    /// Loans a sample, lets `fill` write it in place, and if `fill` returns true sends it and
+    /// wakes the receivers (false releases the loan unsent). `fill` sees whatever the chunk held
+    /// before (an earlier message or zeros) and must write every field the receivers read.
+    /// Returns whether a sample went out; loan and send failures are counted and logged.
+    pub fn publish_in_place(&mut self, fill: impl FnOnce(&mut T) -> bool) -> bool {
         let mut sample = match self.publisher.loan_uninit() {
             Ok(s) => s,
             Err(e) => {
@@ -145,7 +147,9 @@ impl<T: PlainData> Outlet<T> {
         // SAFETY: T is PlainData, so any bytes in the chunk form a valid T; shared memory chunks
         // are always backed by initialised pages (zero-filled on creation, or an earlier sample).
         let msg: &mut T = unsafe { &mut *sample.payload_mut().as_mut_ptr() };
-        fill(msg);
+        if !fill(msg) {
+            return false;
+        }
         // SAFETY: see above.
         let sample = unsafe { sample.assume_init() };
         self.finish_send(sample.send())
@@ -192,8 +196,9 @@ pub struct Inlet<T: PlainData> {
     subscriber: Subscriber<ipc::Service, T, ()>,
     listener: Listener<ipc::Service>,
     spec: PubSubSpec,
-    pub received: u64,
-    pub errors: u64,
+    // Cells, so that receiving needs only `&self` while a WaitSet guard borrows the listener.
+    received: Cell<u64>,
+    errors: Cell<u64>,
 }
 
 pub type Received<T> = Sample<ipc::Service, T, ()>;
@@ -217,19 +222,19 @@ impl<T: PlainData> Inlet<T> {
             },
             || event.listener_builder().create(),
         )?;
-        Ok(Self { subscriber, listener, spec, received: 0, errors: 0 })
+        Ok(Self { subscriber, listener, spec, received: Cell::new(0), errors: Cell::new(0) })
     }
 
     /// The next queued sample, oldest first.
-    pub fn next(&mut self) -> Option<Received<T>> {
+    pub fn next(&self) -> Option<Received<T>> {
         match self.subscriber.receive() {
             Ok(Some(s)) => {
-                self.received += 1;
+                self.received.set(self.received.get() + 1);
                 Some(s)
             }
             Ok(None) => None,
             Err(e) => {
-                self.errors += 1;
+                self.errors.set(self.errors.get() + 1);
                 tracing::warn!(service = self.spec.name, error = ?e, "receive failed");
                 None
             }
@@ -237,7 +242,7 @@ impl<T: PlainData> Inlet<T> {
     }
 
     /// The newest queued sample; older ones are released unread.
-    pub fn latest(&mut self) -> Option<Received<T>> {
+    pub fn latest(&self) -> Option<Received<T>> {
         let mut last = None;
         while let Some(s) = self.next() {
             last = Some(s);
@@ -262,5 +267,13 @@ impl<T: PlainData> Inlet<T> {
 
     pub fn spec(&self) -> &PubSubSpec {
         &self.spec
+    }
+
+    pub fn received(&self) -> u64 {
+        self.received.get()
+    }
+
+    pub fn errors(&self) -> u64 {
+        self.errors.get()
     }
 }

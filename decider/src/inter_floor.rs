@@ -1,0 +1,304 @@
+//! Inter-floor navigation: go to the stair entrance, climb or descend, arrive, explore again.
+//!
+//! Exploring -> GoingToStairs -> Climbing | Descending -> ArrivedNewFloor -> Exploring.
+//! On entering the flight it asks the mapper to dilate the entrance behind the robot and mark it
+//! as obstacle (so the new floor's frontier search does not send it straight back) and heads for
+//! the far end. If the whole manoeuvre takes longer than `timeout_steps`, it gives up, goes back
+//! to exploring and switches the stair policy off for `cooldown_steps`.
+//! Pure: the step index comes in with every update; every transition is an [`InterFloorEvent`].
+
+use serde::{Deserialize, Serialize};
+
+use crate::geom::Point2;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Direction {
+    Up,
+    Down,
+}
+
+/// One mapped flight of stairs, world coordinates of the current floor.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct StairRegion {
+    pub direction: Direction,
+    pub centroid: Point2,
+    /// Where the flight starts on this floor.
+    pub entrance: Point2,
+    /// Where it ends on the other floor (as far as it was seen).
+    pub far_end: Point2,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct InterFloorConfig {
+    /// Give up a floor change after this many steps (MFNP: 200).
+    pub timeout_steps: u32,
+    /// Stair policy disabled for this many steps after a timeout.
+    pub cooldown_steps: u32,
+    /// Stair policy disabled for this many steps after arriving, so the robot explores the new
+    /// floor before it may leave again. PROVISIONAL.
+    pub settle_steps: u32,
+    /// Radius of the entrance blob to mark as obstacle, metres. PROVISIONAL.
+    pub block_radius_m: f32,
+}
+
+impl Default for InterFloorConfig {
+    fn default() -> Self {
+        Self {
+            timeout_steps: 200,
+            cooldown_steps: 100,
+            settle_steps: 50,
+            block_radius_m: 0.6,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum FloorState {
+    Exploring,
+    GoingToStairs {
+        since: u32,
+        from_floor: i32,
+        region: StairRegion,
+    },
+    Climbing {
+        since: u32,
+        from_floor: i32,
+        region: StairRegion,
+    },
+    Descending {
+        since: u32,
+        from_floor: i32,
+        region: StairRegion,
+    },
+    ArrivedNewFloor {
+        floor: i32,
+    },
+}
+
+/// What the planner should head for.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum FloorGoal {
+    /// No inter-floor goal: use the exploration / target goal.
+    Explore,
+    StairEntrance(Point2),
+    StairFarEnd(Point2),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum EventKind {
+    Started {
+        direction: Direction,
+        entrance: Point2,
+    },
+    /// Request to the mapper: dilate this spot by `radius_m` and mark it as obstacle.
+    BlockEntrance {
+        floor: i32,
+        point: Point2,
+        radius_m: f32,
+    },
+    EnteredStairs {
+        direction: Direction,
+    },
+    ArrivedNewFloor {
+        from: i32,
+        to: i32,
+    },
+    ResumedExploring,
+    TimedOut {
+        elapsed: u32,
+        cooldown_until: u32,
+    },
+    /// The floor changed without a planned floor change (slipped onto stairs, floor estimate).
+    UnplannedFloorChange {
+        from: i32,
+        to: i32,
+    },
+    /// `request_floor_change` refused (already changing floor, or cool-down).
+    Refused,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct InterFloorEvent {
+    pub step: u32,
+    pub kind: EventKind,
+}
+
+/// Per-step observation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FloorObservation {
+    pub step: u32,
+    /// Floor index from the mapper / height estimate.
+    pub floor: i32,
+    pub on_stairs: bool,
+}
+
+#[derive(Debug, Clone)]
+pub struct InterFloor {
+    cfg: InterFloorConfig,
+    state: FloorState,
+    last_floor: Option<i32>,
+    disabled_until: u32,
+    events: Vec<InterFloorEvent>,
+}
+
+impl InterFloor {
+    pub fn new(cfg: InterFloorConfig) -> Self {
+        Self {
+            cfg,
+            state: FloorState::Exploring,
+            last_floor: None,
+            disabled_until: 0,
+            events: Vec::new(),
+        }
+    }
+
+    pub fn state(&self) -> FloorState {
+        self.state
+    }
+
+    /// The stair policy may run (not during a floor change, a cool-down or settling).
+    pub fn stair_policy_enabled(&self, step: u32) -> bool {
+        matches!(self.state, FloorState::Exploring) && step >= self.disabled_until
+    }
+
+    /// Events since the last call, oldest first.
+    pub fn drain_events(&mut self) -> Vec<InterFloorEvent> {
+        std::mem::take(&mut self.events)
+    }
+
+    fn emit(&mut self, step: u32, kind: EventKind) {
+        self.events.push(InterFloorEvent { step, kind });
+    }
+
+    /// The stair policy decided to change floor using `region`. Returns false (and emits
+    /// `Refused`) when not exploring, in a cool-down, or the region is not finite.
+    pub fn request_floor_change(&mut self, step: u32, floor: i32, region: StairRegion) -> bool {
+        let finite = region.entrance.is_finite() && region.far_end.is_finite();
+        if !self.stair_policy_enabled(step) || !finite {
+            self.emit(step, EventKind::Refused);
+            return false;
+        }
+        self.state = FloorState::GoingToStairs {
+            since: step,
+            from_floor: floor,
+            region,
+        };
+        self.emit(
+            step,
+            EventKind::Started {
+                direction: region.direction,
+                entrance: region.entrance,
+            },
+        );
+        true
+    }
+
+    /// Advance one step; returns the goal for the planner.
+    pub fn update(&mut self, obs: FloorObservation) -> FloorGoal {
+        let step = obs.step;
+        let prev_floor = self.last_floor.replace(obs.floor);
+        match self.state {
+            FloorState::Exploring => {
+                if let Some(pf) = prev_floor.filter(|&pf| pf != obs.floor) {
+                    self.emit(
+                        step,
+                        EventKind::UnplannedFloorChange {
+                            from: pf,
+                            to: obs.floor,
+                        },
+                    );
+                }
+                FloorGoal::Explore
+            }
+            FloorState::ArrivedNewFloor { .. } => {
+                self.state = FloorState::Exploring;
+                self.emit(step, EventKind::ResumedExploring);
+                FloorGoal::Explore
+            }
+            FloorState::GoingToStairs {
+                since,
+                from_floor,
+                region,
+            } => {
+                if self.timed_out(step, since) {
+                    return FloorGoal::Explore;
+                }
+                if obs.on_stairs {
+                    self.state = match region.direction {
+                        Direction::Up => FloorState::Climbing {
+                            since,
+                            from_floor,
+                            region,
+                        },
+                        Direction::Down => FloorState::Descending {
+                            since,
+                            from_floor,
+                            region,
+                        },
+                    };
+                    self.emit(
+                        step,
+                        EventKind::EnteredStairs {
+                            direction: region.direction,
+                        },
+                    );
+                    self.emit(
+                        step,
+                        EventKind::BlockEntrance {
+                            floor: from_floor,
+                            point: region.entrance,
+                            radius_m: self.cfg.block_radius_m,
+                        },
+                    );
+                    return FloorGoal::StairFarEnd(region.far_end);
+                }
+                FloorGoal::StairEntrance(region.entrance)
+            }
+            FloorState::Climbing {
+                since,
+                from_floor,
+                region,
+            }
+            | FloorState::Descending {
+                since,
+                from_floor,
+                region,
+            } => {
+                if self.timed_out(step, since) {
+                    return FloorGoal::Explore;
+                }
+                if obs.floor != from_floor && !obs.on_stairs {
+                    self.state = FloorState::ArrivedNewFloor { floor: obs.floor };
+                    self.disabled_until = step.saturating_add(self.cfg.settle_steps);
+                    self.emit(
+                        step,
+                        EventKind::ArrivedNewFloor {
+                            from: from_floor,
+                            to: obs.floor,
+                        },
+                    );
+                    return FloorGoal::Explore;
+                }
+                FloorGoal::StairFarEnd(region.far_end)
+            }
+        }
+    }
+
+    fn timed_out(&mut self, step: u32, since: u32) -> bool {
+        let elapsed = step.saturating_sub(since);
+        if elapsed < self.cfg.timeout_steps {
+            return false;
+        }
+        let cooldown_until = step.saturating_add(self.cfg.cooldown_steps);
+        self.disabled_until = cooldown_until;
+        self.state = FloorState::Exploring;
+        self.emit(
+            step,
+            EventKind::TimedOut {
+                elapsed,
+                cooldown_until,
+            },
+        );
+        true
+    }
+}

@@ -1,0 +1,298 @@
+//! Stair policy (gating windows, each term, ablation switches) and the inter-floor state machine.
+
+use mfnp_decider::growth::GrowthTracker;
+use mfnp_decider::inter_floor::{
+    Direction, EventKind, FloorGoal, FloorObservation, FloorState, InterFloor, InterFloorConfig,
+    StairRegion,
+};
+use mfnp_decider::prior;
+use mfnp_decider::stair_policy::{
+    CategorySet, Gate, PSource, StairInputs, StairPolicyConfig, TermSwitches,
+};
+use mfnp_decider::Point2;
+use mfnp_shared::category;
+
+fn inputs(step: u32) -> StairInputs {
+    StairInputs {
+        step,
+        stairs_mapped: true,
+        enabled: true,
+        seen_on_floor: CategorySet::all_objects(),
+        explored_growth: Some(0.0),
+        p_llm: 1.0,
+        p_source: PSource::Llm,
+    }
+}
+
+#[test]
+fn gating_windows() {
+    let c = StairPolicyConfig::default();
+    assert_eq!(c.evaluate(&inputs(149)).gate, Gate::TooEarly);
+    assert!(!c.evaluate(&inputs(149)).change_floor);
+    assert!(c.evaluate(&inputs(150)).change_floor);
+    assert!(c.evaluate(&inputs(299)).change_floor);
+    assert_eq!(c.evaluate(&inputs(300)).gate, Gate::TooLate);
+    assert!(!c.evaluate(&inputs(300)).change_floor);
+    let mut i = inputs(200);
+    i.stairs_mapped = false;
+    assert_eq!(c.evaluate(&i).gate, Gate::NoStairs);
+    let mut i = inputs(200);
+    i.enabled = false;
+    assert_eq!(c.evaluate(&i).gate, Gate::CoolDown);
+    // Terms are still computed when gated, for the log.
+    assert!(c.evaluate(&i).terms.n > 0.0);
+    // Configurable window.
+    let c2 = StairPolicyConfig {
+        no_change_first: 10,
+        ..c
+    };
+    assert!(c2.evaluate(&inputs(10)).change_floor);
+}
+
+#[test]
+fn each_term() {
+    let c = StairPolicyConfig {
+        normalize: false,
+        weights: [1.0, 2.0, 4.0, 8.0],
+        expected: CategorySet::from_ids([
+            category::BED,
+            category::SINK,
+            category::TABLE,
+            category::SOFA,
+        ]),
+        ..Default::default()
+    };
+    let d = c.evaluate(&StairInputs {
+        step: 200,
+        stairs_mapped: true,
+        enabled: true,
+        // CHAIR is not expected: it does not count.
+        seen_on_floor: CategorySet::from_ids([category::BED, category::CHAIR]),
+        explored_growth: Some(0.25),
+        p_llm: 0.5,
+        p_source: PSource::Prior,
+    });
+    let t = d.terms;
+    assert!((t.f_t - 0.6).abs() < 1e-6);
+    assert_eq!((t.objects_seen, t.objects_total), (1, 4));
+    assert!((t.object_ratio - 0.25).abs() < 1e-6);
+    assert!((t.e_t - 0.25).abs() < 1e-6);
+    let want = [0.6, 0.5, 3.0, 4.0];
+    for (got, want) in t.contributions.iter().zip(want) {
+        assert!((got - want).abs() < 1e-5, "{t:?}");
+    }
+    assert!((t.n - 8.1).abs() < 1e-5);
+    assert_eq!(t.p_source, PSource::Prior);
+    // Out-of-range and NaN inputs are clamped, not propagated.
+    let mut i = inputs(200);
+    i.p_llm = f32::NAN;
+    i.explored_growth = Some(7.0);
+    let d = StairPolicyConfig::default().evaluate(&i);
+    assert_eq!((d.terms.p_llm, d.terms.e_t), (0.0, 1.0));
+    // No growth history yet counts as still growing.
+    i.explored_growth = None;
+    assert_eq!(StairPolicyConfig::default().evaluate(&i).terms.e_t, 1.0);
+}
+
+#[test]
+fn ablation_switches() {
+    let base = StairPolicyConfig::default();
+    let mut i = inputs(200);
+    i.p_llm = 0.0;
+    let only = |time, objects, stagnation, llm| StairPolicyConfig {
+        terms: TermSwitches {
+            time,
+            objects,
+            stagnation,
+            llm,
+        },
+        ..base.clone()
+    };
+    // LLM term alone with P = 0: N = 0, no change.
+    let d = only(false, false, false, true).evaluate(&i);
+    assert_eq!(d.terms.n, 0.0);
+    assert!(!d.change_floor);
+    assert_eq!(d.terms.contributions[0], 0.0);
+    // Without the LLM term the others (all maximal except f = 0.6) decide; normalised.
+    let d = only(true, true, true, false).evaluate(&i);
+    assert!((d.terms.n - (0.6 + 1.0 + 1.0) / 3.0).abs() < 1e-5);
+    assert!(d.change_floor);
+    // All off never fires.
+    assert!(
+        !only(false, false, false, false)
+            .evaluate(&inputs(200))
+            .change_floor
+    );
+}
+
+#[test]
+fn growth_tracker() {
+    let mut g = GrowthTracker::new(10);
+    g.push(0, 10.0);
+    assert_eq!(g.growth(), None);
+    g.push(5, 12.0);
+    g.push(10, 15.0);
+    assert!((g.growth().unwrap() - 0.5).abs() < 1e-6);
+    g.push(20, 15.0);
+    assert_eq!(g.growth(), Some(0.0));
+    g.push(21, f32::NAN);
+    g.push(3, 1.0); // new episode
+    assert_eq!(g.growth(), None);
+}
+
+#[test]
+fn floor_prior_rises_with_companions_seen() {
+    let none = prior::floor_change_prior(category::TOILET, CategorySet::default());
+    let bath = prior::floor_change_prior(
+        category::TOILET,
+        CategorySet::from_ids([category::SINK, category::BATHTUB, category::SHOWER]),
+    );
+    let here =
+        prior::floor_change_prior(category::TOILET, CategorySet::from_ids([category::TOILET]));
+    assert!((none - 0.3).abs() < 1e-6 && (bath - 0.7).abs() < 1e-6 && here < none);
+}
+
+fn region(direction: Direction) -> StairRegion {
+    StairRegion {
+        direction,
+        centroid: Point2::new(5.0, 0.0),
+        entrance: Point2::new(4.0, 0.0),
+        far_end: Point2::new(7.0, 0.0),
+    }
+}
+
+fn obs(step: u32, floor: i32, on_stairs: bool) -> FloorObservation {
+    FloorObservation {
+        step,
+        floor,
+        on_stairs,
+    }
+}
+
+fn kinds(m: &mut InterFloor) -> Vec<(u32, EventKind)> {
+    m.drain_events()
+        .into_iter()
+        .map(|e| (e.step, e.kind))
+        .collect()
+}
+
+fn traverse(direction: Direction, to: i32) {
+    let mut m = InterFloor::new(InterFloorConfig::default());
+    assert_eq!(m.update(obs(199, 0, false)), FloorGoal::Explore);
+    assert!(m.request_floor_change(200, 0, region(direction)));
+    assert_eq!(
+        m.update(obs(201, 0, false)),
+        FloorGoal::StairEntrance(Point2::new(4.0, 0.0))
+    );
+    assert!(!m.stair_policy_enabled(201));
+    assert_eq!(
+        m.update(obs(210, 0, true)),
+        FloorGoal::StairFarEnd(Point2::new(7.0, 0.0))
+    );
+    let want_state = match direction {
+        Direction::Up => matches!(m.state(), FloorState::Climbing { .. }),
+        Direction::Down => matches!(m.state(), FloorState::Descending { .. }),
+    };
+    assert!(want_state, "{:?}", m.state());
+    // Floor estimate flips while still on the flight: not arrived yet.
+    assert_eq!(
+        m.update(obs(220, to, true)),
+        FloorGoal::StairFarEnd(Point2::new(7.0, 0.0))
+    );
+    assert_eq!(m.update(obs(225, to, false)), FloorGoal::Explore);
+    assert_eq!(m.state(), FloorState::ArrivedNewFloor { floor: to });
+    assert_eq!(m.update(obs(226, to, false)), FloorGoal::Explore);
+    assert_eq!(m.state(), FloorState::Exploring);
+    let ev = kinds(&mut m);
+    assert_eq!(
+        ev,
+        vec![
+            (
+                200,
+                EventKind::Started {
+                    direction,
+                    entrance: Point2::new(4.0, 0.0)
+                }
+            ),
+            (210, EventKind::EnteredStairs { direction }),
+            (
+                210,
+                EventKind::BlockEntrance {
+                    floor: 0,
+                    point: Point2::new(4.0, 0.0),
+                    radius_m: 0.6
+                }
+            ),
+            (225, EventKind::ArrivedNewFloor { from: 0, to }),
+            (226, EventKind::ResumedExploring),
+        ]
+    );
+    // Settling: no immediate second change.
+    assert!(!m.stair_policy_enabled(260));
+    assert!(m.stair_policy_enabled(275));
+}
+
+#[test]
+fn climb_up() {
+    traverse(Direction::Up, 1);
+}
+
+#[test]
+fn descend_down() {
+    traverse(Direction::Down, -1);
+}
+
+#[test]
+fn timeout_resets_and_cools_down() {
+    let cfg = InterFloorConfig {
+        cooldown_steps: 30,
+        ..Default::default()
+    };
+    let mut m = InterFloor::new(cfg);
+    assert!(m.request_floor_change(100, 0, region(Direction::Up)));
+    m.update(obs(150, 0, false));
+    m.update(obs(160, 0, true)); // climbing, but never arrives
+    assert_eq!(
+        m.update(obs(299, 0, true)),
+        FloorGoal::StairFarEnd(Point2::new(7.0, 0.0))
+    );
+    assert_eq!(m.update(obs(300, 0, true)), FloorGoal::Explore);
+    assert_eq!(m.state(), FloorState::Exploring);
+    let ev = kinds(&mut m);
+    assert_eq!(
+        ev.last(),
+        Some(&(
+            300,
+            EventKind::TimedOut {
+                elapsed: 200,
+                cooldown_until: 330
+            }
+        ))
+    );
+    assert!(!m.stair_policy_enabled(329));
+    assert!(!m.request_floor_change(310, 0, region(Direction::Up)));
+    assert_eq!(kinds(&mut m), vec![(310, EventKind::Refused)]);
+    assert!(m.stair_policy_enabled(330));
+    assert!(m.request_floor_change(330, 0, region(Direction::Up)));
+}
+
+#[test]
+fn timeout_while_going_to_stairs_and_unplanned_change() {
+    let mut m = InterFloor::new(InterFloorConfig::default());
+    assert!(m.request_floor_change(0, 0, region(Direction::Down)));
+    assert_eq!(m.update(obs(200, 0, false)), FloorGoal::Explore);
+    assert!(matches!(
+        kinds(&mut m).last(),
+        Some((200, EventKind::TimedOut { .. }))
+    ));
+    m.update(obs(201, 1, false));
+    assert_eq!(
+        kinds(&mut m),
+        vec![(201, EventKind::UnplannedFloorChange { from: 0, to: 1 })]
+    );
+    // A non-finite region is refused.
+    let mut m = InterFloor::new(InterFloorConfig::default());
+    let mut r = region(Direction::Up);
+    r.far_end.x = f32::NAN;
+    assert!(!m.request_floor_change(0, 0, r));
+}

@@ -1,1 +1,0 @@
-//! The mfnp launcher: runs and supervises the process graph, runs evaluations

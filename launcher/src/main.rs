@@ -1,0 +1,55 @@
+//! `mfnp`: one command for the whole graph.
+//!
+//! - `mfnp run [--config FILE]`: start and supervise the process graph.
+//! - `mfnp eval --set SET --policy NAME --out DIR [--config FILE] [--jobs N]`: run an episode set.
+//! - `mfnp contract`: print the message contract (docs/contract.md).
+//! - `mfnp config check FILE` / `mfnp config defaults`.
+
+mod child;
+mod supervisor;
+
+use std::process::ExitCode;
+
+use mfnp_shared::config::Config;
+
+const USAGE: &str = "usage:
+  mfnp run [--config FILE] [--prefix P]
+  mfnp eval --set val-mini|val|tune|START..END --policy NAME --out DIR [--config FILE] [--jobs N] [--limit N]
+  mfnp contract
+  mfnp config check FILE | mfnp config defaults";
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let result = match args.first().map(String::as_str) {
+        Some("run") => supervisor::run_command(&args[1..]),
+        Some("contract") => {
+            print!("{}", mfnp_shared::msg::layout::render_markdown());
+            Ok(())
+        }
+        Some("config") => config_command(&args[1..]),
+        _ => Err(USAGE.to_string()),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("mfnp: {e}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn config_command(args: &[String]) -> Result<(), String> {
+    match args.first().map(String::as_str) {
+        Some("defaults") => {
+            print!("{}", Config::default().to_toml());
+            Ok(())
+        }
+        Some("check") => {
+            let path = args.get(1).ok_or("config check needs a FILE")?;
+            Config::load(std::path::Path::new(path)).map_err(|e| e.to_string())?;
+            println!("{path}: ok");
+            Ok(())
+        }
+        _ => Err(USAGE.to_string()),
+    }
+}

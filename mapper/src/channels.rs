@@ -1,0 +1,88 @@
+//! The channel layout of every map and window (channel-major planes of u8 cells).
+//!
+//! | channel | kind | cell value |
+//! |---|---|---|
+//! | 0 | obstacle | obstacle-band points seen in the cell, saturating at 255 |
+//! | 1 | explored | 255 = observed (free space carved along the rays, or the agent stood there), 0 = unknown |
+//! | 2 | current position | 255 in the agent's block this update, 0 elsewhere |
+//! | 3 | past positions | 255 wherever the agent's block has ever been |
+//! | 4 .. 4+n | object `categories[k]` | confident points of that class in its height band, saturating |
+//! | 4+n (last) | stairs | confident `STAIRS` points in the stair band, saturating |
+//!
+//! Stair points never add obstacle evidence, so a planner can walk stairs.
+
+use mfnp_shared::category;
+use serde::{Deserialize, Serialize};
+
+pub const OBSTACLE: usize = 0;
+pub const EXPLORED: usize = 1;
+pub const CURRENT_POSITION: usize = 2;
+pub const PAST_POSITIONS: usize = 3;
+/// First semantic (object) channel.
+pub const FIRST_OBJECT: usize = 4;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum ChannelKind {
+    Obstacle,
+    Explored,
+    CurrentPosition,
+    PastPositions,
+    Object,
+    Stairs,
+}
+
+/// One row of the channel table sent with the window header.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ChannelInfo {
+    pub index: usize,
+    pub kind: ChannelKind,
+    /// Category id for object and stair channels, `category::VOID` otherwise.
+    pub category: u8,
+    pub name: &'static str,
+}
+
+/// Channel table for a category list: `4 + categories.len() + 1` rows.
+pub fn channel_table(categories: &[u8]) -> Vec<ChannelInfo> {
+    let fixed = [
+        (ChannelKind::Obstacle, "obstacle"),
+        (ChannelKind::Explored, "explored"),
+        (ChannelKind::CurrentPosition, "current_position"),
+        (ChannelKind::PastPositions, "past_positions"),
+    ];
+    let mut t: Vec<ChannelInfo> = fixed
+        .iter()
+        .map(|&(kind, name)| (kind, category::VOID, name))
+        .chain(categories.iter().map(|&c| (ChannelKind::Object, c, category::name(c))))
+        .chain(std::iter::once((ChannelKind::Stairs, category::STAIRS, "stairs")))
+        .enumerate()
+        .map(|(index, (kind, category, name))| ChannelInfo { index, kind, category, name })
+        .collect();
+    t.shrink_to_fit();
+    t
+}
+
+/// Per category id: which semantic plane (0 = first object channel) it feeds and the height band
+/// it must fall in. Unmapped ids get an empty band, so the projection needs no branch for them.
+#[derive(Debug, Clone)]
+pub(crate) struct CategoryLut {
+    pub plane: [u8; 256],
+    pub lo: [f32; 256],
+    pub hi: [f32; 256],
+}
+
+impl CategoryLut {
+    pub fn new(categories: &[u8], obj_band: (f32, f32), stairs_band: (f32, f32)) -> Self {
+        let mut lut = Self { plane: [0; 256], lo: [f32::INFINITY; 256], hi: [f32::NEG_INFINITY; 256] };
+        for (k, &c) in categories.iter().enumerate() {
+            lut.set(c, k, obj_band);
+        }
+        lut.set(category::STAIRS, categories.len(), stairs_band);
+        lut
+    }
+
+    fn set(&mut self, id: u8, plane: usize, band: (f32, f32)) {
+        self.plane[id as usize] = plane as u8;
+        self.lo[id as usize] = band.0;
+        self.hi[id as usize] = band.1;
+    }
+}

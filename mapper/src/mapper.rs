@@ -1,0 +1,432 @@
+//! The mapper: floors, the per-frame update and the window export.
+
+use crate::carve::carve;
+use crate::channels::{self, CategoryLut, ChannelInfo};
+use crate::floor::{FloorDecision, FloorMap, FloorTracker};
+use crate::params::MapParams;
+use crate::project::{project, BearingBins, PassConfig, PassOutput, PixelCounts, RowScratch};
+use crate::projector::{FrameFactors, Projector};
+use crate::stairs::{largest_region, StairScratch};
+use crate::summary::{CategoryEvidence, Growth, MapSummary, StairsLocation};
+use crate::window::{self, WindowHeader};
+use mfnp_shared::camera::Intrinsics;
+use mfnp_shared::pose::CameraPose;
+
+/// One perception frame, row-major `height x width` each.
+#[derive(Debug, Clone, Copy)]
+pub struct Frame<'a> {
+    /// z-depth in metres; NaN/inf/<= 0 are invalid, >= `max_depth_m` is a max-range return.
+    pub depth_m: &'a [f32],
+    /// Category id per pixel (category.rs).
+    pub category: &'a [u8],
+    /// Segmentation confidence per pixel, 0..255.
+    pub confidence: &'a [u8],
+    pub intrinsics: Intrinsics,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum MapError {
+    /// A frame buffer does not match `width * height` of its intrinsics.
+    FrameSize { expected: usize, depth: usize, category: usize, confidence: usize },
+    /// Zero size, non-finite or non-positive field of view or max depth.
+    BadIntrinsics,
+    /// A NaN/inf pose: the frame is dropped (counted in `Mapper::rejected_poses`).
+    NonFinitePose,
+    /// No frame accepted yet: the map origin is set by the first pose.
+    NotStarted,
+    /// The window buffer must be exactly `Mapper::window_len()` bytes.
+    BufferSize { expected: usize, got: usize },
+}
+
+impl std::fmt::Display for MapError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::FrameSize { expected, depth, category, confidence } => write!(
+                f,
+                "frame size mismatch: expected {expected} pixels, got depth {depth}, category {category}, confidence {confidence}"
+            ),
+            Self::BadIntrinsics => write!(f, "invalid camera intrinsics"),
+            Self::NonFinitePose => write!(f, "non-finite camera pose, frame dropped"),
+            Self::NotStarted => write!(f, "no frame mapped yet"),
+            Self::BufferSize { expected, got } => {
+                write!(f, "window buffer is {got} bytes, expected {expected}")
+            }
+        }
+    }
+}
+
+impl std::error::Error for MapError {}
+
+pub struct Mapper {
+    params: MapParams,
+    channels: Vec<ChannelInfo>,
+    lut: CategoryLut,
+    /// World coordinates of the south-west corner of full-map cell (0, 0); set by the first pose.
+    origin: Option<(f32, f32)>,
+    floors: Vec<FloorMap>,
+    current: usize,
+    tracker: FloorTracker,
+    projector: Option<Projector>,
+    factors: FrameFactors,
+    bins: BearingBins,
+    row: RowScratch,
+    crossed: Vec<u32>,
+    stair_scratch: StairScratch,
+    growth: Growth,
+    summary: MapSummary,
+    agent_rc: (f32, f32),
+    rejected_poses: u64,
+}
+
+impl Mapper {
+    pub fn new(params: MapParams) -> Result<Self, String> {
+        params.validate()?;
+        let channels = channels::channel_table(&params.categories);
+        let lut = CategoryLut::new(
+            &params.categories,
+            (params.object_min_h_m, params.object_max_h_m),
+            (params.stairs_min_h_m, params.stairs_max_h_m),
+        );
+        let summary = MapSummary {
+            categories: params.categories.iter().map(|&category| CategoryEvidence { category, cells: 0 }).collect(),
+            ..MapSummary::default()
+        };
+        Ok(Self {
+            tracker: FloorTracker::new(params.floor_change_m, params.floor_match_m, params.floor_confirm_updates),
+            growth: Growth::new(params.growth_window),
+            crossed: vec![0; params.categories.len() + 1],
+            channels,
+            lut,
+            origin: None,
+            floors: Vec::new(),
+            current: 0,
+            projector: None,
+            factors: FrameFactors::default(),
+            bins: BearingBins::new(),
+            row: RowScratch::new(),
+            stair_scratch: StairScratch::default(),
+            summary,
+            agent_rc: (0.0, 0.0),
+            rejected_poses: 0,
+            params,
+        })
+    }
+
+    pub fn params(&self) -> &MapParams {
+        &self.params
+    }
+
+    /// The channel table (same for every floor and for the window).
+    pub fn channels(&self) -> &[ChannelInfo] {
+        &self.channels
+    }
+
+    pub fn num_channels(&self) -> usize {
+        self.channels.len()
+    }
+
+    /// Bytes of one window copy: `channels * window_cells^2`.
+    pub fn window_len(&self) -> usize {
+        self.num_channels() * self.params.window_cells * self.params.window_cells
+    }
+
+    /// Bytes of one floor's full map (plus bookkeeping).
+    pub fn floor_memory_bytes(&self) -> usize {
+        self.num_channels() * self.params.full_cells * self.params.full_cells
+            + std::mem::size_of::<FloorMap>()
+            + 4 * (self.params.categories.len() + 1)
+    }
+
+    pub fn summary(&self) -> &MapSummary {
+        &self.summary
+    }
+
+    pub fn current_floor(&self) -> Option<usize> {
+        (!self.floors.is_empty()).then_some(self.current)
+    }
+
+    /// All floors, indexed by floor id (creation order; 0 is the start floor).
+    pub fn floors(&self) -> &[FloorMap] {
+        &self.floors
+    }
+
+    pub fn floor(&self, id: usize) -> Option<&FloorMap> {
+        self.floors.get(id)
+    }
+
+    /// Frames dropped for a non-finite pose.
+    pub fn rejected_poses(&self) -> u64 {
+        self.rejected_poses
+    }
+
+    /// World coordinates of the south-west corner of full-map cell (0, 0).
+    pub fn origin(&self) -> Option<(f32, f32)> {
+        self.origin
+    }
+
+    /// Full-map cell (row, col) containing a world point.
+    pub fn world_to_cell(&self, x: f32, y: f32) -> Option<(usize, usize)> {
+        let (ox, oy) = self.origin?;
+        let inv = 1.0 / self.params.resolution_m;
+        let (c, r) = ((x - ox) * inv, (y - oy) * inv);
+        let n = self.params.full_cells as f32;
+        (c >= 0.0 && r >= 0.0 && c < n && r < n).then_some((r as usize, c as usize))
+    }
+
+    /// World coordinates of the centre of full-map cell (row, col).
+    pub fn cell_to_world(&self, row: f32, col: f32) -> Option<(f32, f32)> {
+        let (ox, oy) = self.origin?;
+        let res = self.params.resolution_m;
+        Some((ox + (col + 0.5) * res, oy + (row + 0.5) * res))
+    }
+
+    /// Maps one frame seen from `pose`. Errors leave the map unchanged.
+    pub fn update(&mut self, frame: &Frame, pose: &CameraPose) -> Result<&MapSummary, MapError> {
+        let k = &frame.intrinsics;
+        if k.width == 0
+            || k.height == 0
+            || !(k.hfov_rad > 0.0 && k.hfov_rad < std::f32::consts::PI)
+            || !(k.max_depth_m > 0.0 && k.max_depth_m.is_finite())
+        {
+            return Err(MapError::BadIntrinsics);
+        }
+        let px = k.pixels();
+        if frame.depth_m.len() != px || frame.category.len() != px || frame.confidence.len() != px {
+            return Err(MapError::FrameSize {
+                expected: px,
+                depth: frame.depth_m.len(),
+                category: frame.category.len(),
+                confidence: frame.confidence.len(),
+            });
+        }
+        if !pose.is_finite() {
+            self.rejected_poses += 1;
+            return Err(MapError::NonFinitePose);
+        }
+        let p = &self.params;
+        let (n, res) = (p.full_cells, p.resolution_m);
+        let ground = pose.z - p.camera_height_m;
+        let (ox, oy) = *self.origin.get_or_insert_with(|| {
+            let half = (n / 2) as f32 * res;
+            (pose.x - half, pose.y - half)
+        });
+        let floor_changed = self.track_floor(ground);
+        if self.projector.as_ref().is_none_or(|pr| pr.intrinsics != *k) {
+            self.projector = Some(Projector::new(*k));
+        }
+        let inv_res = 1.0 / res;
+        let projector = self.projector.as_ref().expect("set above");
+        projector.factors(pose.yaw, pose.pitch, inv_res, &mut self.factors);
+        self.agent_rc = ((pose.y - oy) * inv_res, (pose.x - ox) * inv_res);
+
+        let p = &self.params;
+        let floor = &mut self.floors[self.current];
+        let nn = n * n;
+        let (obstacle, rest) = floor.data.split_at_mut(nn);
+        let (explored, rest) = rest.split_at_mut(nn);
+        let semantic = &mut rest[2 * nn..];
+        self.bins.reset();
+        self.crossed.fill(0);
+        let cfg = PassConfig {
+            n,
+            cam_col: self.agent_rc.1,
+            cam_row: self.agent_rc.0,
+            cam_h: pose.z - floor.height_m,
+            max_depth: k.max_depth_m,
+            range2_m: p.vision_range_m * p.vision_range_m,
+            explored_lo: p.explored_min_h_m,
+            obstacle_lo: p.obstacle_min_h_m,
+            obstacle_hi: p.obstacle_max_h_m,
+            min_conf: p.min_confidence,
+            evidence_before: p.evidence_min_points - 1,
+            max_range_carves: p.max_range_carves,
+            lut: &self.lut,
+            f: &self.factors,
+        };
+        let mut out = PassOutput {
+            obstacle,
+            semantic,
+            crossed: &mut self.crossed,
+            stairs_box: &mut floor.stairs_box,
+            bins: &mut self.bins,
+        };
+        let pixels = project(&cfg, frame.depth_m, frame.category, frame.confidence, &mut self.row, &mut out);
+        floor.explored_cells += carve(
+            explored,
+            n,
+            cfg.cam_col,
+            cfg.cam_row,
+            pose.yaw,
+            &self.factors,
+            &mut self.bins,
+            inv_res,
+            p.vision_range_m,
+        );
+        mark_agent(floor, self.agent_rc, p.agent_mark_radius_cells);
+        for (total, &new) in floor.evidence_cells.iter_mut().zip(&self.crossed) {
+            *total += new;
+        }
+        let stairs_plane = p.categories.len();
+        if self.crossed[stairs_plane] > 0 {
+            let plane = floor.plane(channels::FIRST_OBJECT + stairs_plane);
+            floor.stairs_region =
+                largest_region(plane, n, floor.stairs_box, p.evidence_min_points, &mut self.stair_scratch);
+        }
+        floor.window_rc =
+            window::recentre(floor.window_rc, self.agent_rc, n, p.window_cells, p.recentre_margin_cells);
+        self.fill_summary(floor_changed, pixels);
+        Ok(&self.summary)
+    }
+
+    /// Runs the floor hysteresis; returns true if the current floor changed.
+    fn track_floor(&mut self, ground: f32) -> bool {
+        let p = &self.params;
+        if self.floors.is_empty() {
+            self.floors.push(FloorMap::new(0, ground, p.full_cells, self.channels.len(), p.window_cells));
+            self.current = 0;
+            return true;
+        }
+        let target = match self.tracker.observe(ground, &self.floors, self.current) {
+            FloorDecision::Stay => None,
+            FloorDecision::Switch(id) => Some(id),
+            FloorDecision::New => {
+                let id = self.floors.len();
+                let mut f = FloorMap::new(id, ground, p.full_cells, self.channels.len(), p.window_cells);
+                f.provisional = true;
+                // start the new floor's window where the agent is
+                f.window_rc = window::recentre((0, 0), self.agent_rc, p.full_cells, p.window_cells, p.full_cells);
+                self.floors.push(f);
+                Some(id)
+            }
+        };
+        if let Some(id) = target {
+            clear_agent(&mut self.floors[self.current]);
+            self.current = id;
+            self.growth.reset();
+            self.tracker.reset();
+        }
+        // A provisional floor follows the agent's ground until the agent settles off the stairs.
+        let settled = self.tracker.settled();
+        let thr = p.evidence_min_points;
+        let stairs_ch = channels::FIRST_OBJECT + p.categories.len();
+        let agent = self.agent_rc;
+        let f = &mut self.floors[self.current];
+        if f.provisional {
+            f.height_m = ground;
+            if settled.is_some() && !near_stairs(f, stairs_ch, agent, thr) {
+                f.provisional = false;
+            }
+        }
+        target.is_some()
+    }
+
+    fn fill_summary(&mut self, floor_changed: bool, pixels: PixelCounts) {
+        let f = &self.floors[self.current];
+        let res = self.params.resolution_m;
+        let (growth, span) = self.growth.push(f.explored_cells);
+        let s = &mut self.summary;
+        s.update += 1;
+        s.floor_id = f.id;
+        s.floor_count = self.floors.len();
+        s.floor_height_m = f.height_m;
+        s.floor_changed = floor_changed;
+        s.explored_cells = f.explored_cells;
+        s.explored_area_m2 = f.explored_cells as f32 * res * res;
+        s.explored_growth = growth;
+        s.growth_span = span;
+        for (c, &cells) in s.categories.iter_mut().zip(&f.evidence_cells) {
+            c.cells = cells;
+        }
+        s.stairs_cells = *f.evidence_cells.last().unwrap_or(&0);
+        let (ox, oy) = self.origin.unwrap_or_default();
+        s.stairs = f.stairs_region.map(|r| StairsLocation {
+            centroid_x_m: ox + r.centroid_rc.1 * res,
+            centroid_y_m: oy + r.centroid_rc.0 * res,
+            cells: r.cells,
+        });
+        s.pixels = pixels;
+    }
+
+    /// Header of the current floor's window (`None` before the first frame).
+    pub fn window_header(&self) -> Option<WindowHeader> {
+        let (ox, oy) = self.origin?;
+        let f = self.floors.get(self.current)?;
+        let p = &self.params;
+        let (r0, c0) = f.window_rc;
+        Some(WindowHeader {
+            update: self.summary.update,
+            floor_id: f.id as u32,
+            floor_count: self.floors.len() as u32,
+            floor_height_m: f.height_m,
+            origin_x_m: ox + c0 as f32 * p.resolution_m,
+            origin_y_m: oy + r0 as f32 * p.resolution_m,
+            resolution_m: p.resolution_m,
+            rows: p.window_cells as u32,
+            cols: p.window_cells as u32,
+            channels: self.channels.len() as u32,
+            full_row0: r0 as u32,
+            full_col0: c0 as u32,
+            agent_row: self.agent_rc.0 - r0 as f32,
+            agent_col: self.agent_rc.1 - c0 as f32,
+        })
+    }
+
+    /// Copies the current floor's window into `dst` (`window_len()` bytes, `[ch][row][col]`).
+    pub fn copy_window(&self, dst: &mut [u8]) -> Result<WindowHeader, MapError> {
+        let hdr = self.window_header().ok_or(MapError::NotStarted)?;
+        if dst.len() != self.window_len() {
+            return Err(MapError::BufferSize { expected: self.window_len(), got: dst.len() });
+        }
+        window::copy(&self.floors[self.current], self.params.window_cells, dst);
+        Ok(hdr)
+    }
+}
+
+/// Agent block around a continuous (row, col), clipped to the map.
+fn agent_block(n: usize, rc: (f32, f32), r: usize) -> Option<crate::project::CellBox> {
+    let (ar, ac) = (rc.0.floor() as i64, rc.1.floor() as i64);
+    let (lo, hi) = (-(r as i64), r as i64);
+    let clip = |v: i64| v.clamp(0, n as i64 - 1) as u32;
+    if ar + hi < 0 || ac + hi < 0 || ar + lo >= n as i64 || ac + lo >= n as i64 {
+        return None;
+    }
+    Some(crate::project::CellBox { r0: clip(ar + lo), r1: clip(ar + hi), c0: clip(ac + lo), c1: clip(ac + hi) })
+}
+
+fn fill_box(plane: &mut [u8], n: usize, b: crate::project::CellBox, v: u8) -> u32 {
+    let mut newly = 0;
+    for r in b.r0..=b.r1 {
+        for cell in &mut plane[r as usize * n + b.c0 as usize..=r as usize * n + b.c1 as usize] {
+            newly += (*cell == 0 && v != 0) as u32;
+            *cell = v;
+        }
+    }
+    newly
+}
+
+fn clear_agent(f: &mut FloorMap) {
+    if let Some(b) = f.agent_box.take() {
+        let n = f.n;
+        fill_box(f.plane_mut(channels::CURRENT_POSITION), n, b, 0);
+    }
+}
+
+/// Current position (cleared, then written), past positions and explored (the agent stands there).
+fn mark_agent(f: &mut FloorMap, rc: (f32, f32), radius: usize) {
+    clear_agent(f);
+    let n = f.n;
+    let Some(b) = agent_block(n, rc, radius) else { return };
+    fill_box(f.plane_mut(channels::CURRENT_POSITION), n, b, 255);
+    fill_box(f.plane_mut(channels::PAST_POSITIONS), n, b, 255);
+    f.explored_cells += fill_box(f.plane_mut(channels::EXPLORED), n, b, 255);
+    f.agent_box = Some(b);
+}
+
+/// True if stair evidence lies within 5 cells of the agent.
+fn near_stairs(f: &FloorMap, stairs_ch: usize, rc: (f32, f32), thr: u8) -> bool {
+    let n = f.n;
+    let plane = f.plane(stairs_ch);
+    agent_block(n, rc, 5).is_some_and(|b| {
+        (b.r0..=b.r1).any(|r| plane[r as usize * n + b.c0 as usize..=r as usize * n + b.c1 as usize].iter().any(|&v| v >= thr))
+    })
+}

@@ -1,0 +1,250 @@
+//! The reusable fast marcher: owns the padded state array and the queue, so repeated solves
+//! on the same map size allocate nothing.
+
+use super::bucket_queue::BucketQueue;
+use super::stencil::{frozen_value, is_frozen, update, INF};
+use super::{FmmError, Order, SolveOptions, SolveStats, Sources};
+
+/// Two pad cells on each side: the second-order stencil reads two cells away.
+const PAD: usize = 2;
+
+/// Fast marching solver (Sethian) for unit speed on a 4-connected grid, dx = 1 cell.
+#[derive(Debug, Default)]
+pub struct FastMarcher {
+    rows: usize,
+    cols: usize,
+    pw: usize,
+    /// Marching state, see `stencil` for the encoding.
+    d: Vec<f32>,
+    queue: BucketQueue,
+}
+
+impl FastMarcher {
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    pub fn rows(&self) -> usize {
+        self.rows
+    }
+
+    pub fn cols(&self) -> usize {
+        self.cols
+    }
+
+    #[inline]
+    fn pidx(&self, r: usize, c: usize) -> usize {
+        (r + PAD) * self.pw + c + PAD
+    }
+
+    /// Distance of (r, c) from the last solve in cells; +inf when unreachable, not reached
+    /// before an early stop, or outside the grid.
+    #[inline]
+    pub fn distance(&self, r: isize, c: isize) -> f32 {
+        if r < 0 || c < 0 || r as usize >= self.rows || c as usize >= self.cols {
+            return INF;
+        }
+        frozen_value(self.d[self.pidx(r as usize, c as usize)])
+    }
+
+    /// Copy the field into `out` (row-major, rows*cols) with `unreachable` for +inf cells.
+    pub fn write_field(&self, out: &mut [f32], unreachable: f32) -> Result<(), FmmError> {
+        let n = self.rows * self.cols;
+        if out.len() != n {
+            return Err(FmmError::SizeMismatch { expected: n, got: out.len() });
+        }
+        for r in 0..self.rows {
+            let base = self.pidx(r, 0);
+            let src = &self.d[base..base + self.cols];
+            let dst = &mut out[r * self.cols..(r + 1) * self.cols];
+            for (o, &s) in dst.iter_mut().zip(src) {
+                *o = if is_frozen(s) { s } else { unreachable };
+            }
+        }
+        Ok(())
+    }
+
+    /// The field as a new row-major vector (+inf unreachable).
+    pub fn field(&self) -> Vec<f32> {
+        let mut out = vec![0.0; self.rows * self.cols];
+        // Length matches by construction.
+        let _ = self.write_field(&mut out, INF);
+        out
+    }
+
+    /// Solve on a code grid as written by `fmm_bench.py dump`: 0 obstacle, 1 free, 2 goal.
+    pub fn solve_coded(
+        &mut self,
+        codes: &[u8],
+        rows: usize,
+        cols: usize,
+        opts: &SolveOptions,
+    ) -> Result<SolveStats, FmmError> {
+        self.prepare(codes, rows, cols)?;
+        let mut seeded = 0;
+        for (i, &v) in codes.iter().enumerate() {
+            if v == 2 {
+                self.seed(i / cols, i % cols);
+                seeded += 1;
+            }
+        }
+        self.run(seeded, opts)
+    }
+
+    /// Distances from `sources` over cells with `free[i] > 0`. Source cells are seeds even
+    /// when they are obstacles (a goal object is usually mapped as an obstacle).
+    pub fn solve(
+        &mut self,
+        free: &[u8],
+        rows: usize,
+        cols: usize,
+        sources: Sources<'_>,
+        opts: &SolveOptions,
+    ) -> Result<SolveStats, FmmError> {
+        self.prepare(free, rows, cols)?;
+        let mut seeded = 0;
+        match sources {
+            Sources::Mask(mask) => {
+                if mask.len() != rows * cols {
+                    return Err(FmmError::SizeMismatch { expected: rows * cols, got: mask.len() });
+                }
+                for (i, &v) in mask.iter().enumerate() {
+                    if v > 0 {
+                        self.seed(i / cols, i % cols);
+                        seeded += 1;
+                    }
+                }
+            }
+            Sources::Cells(cells) => {
+                for &(r, c) in cells {
+                    if r >= rows || c >= cols {
+                        return Err(FmmError::SourceOutOfRange { row: r, col: c });
+                    }
+                    self.seed(r, c);
+                    seeded += 1;
+                }
+            }
+        }
+        self.run(seeded, opts)
+    }
+
+    /// Size the state and mark free (far) and blocked cells; nothing is frozen yet.
+    fn prepare(&mut self, free: &[u8], rows: usize, cols: usize) -> Result<(), FmmError> {
+        if free.len() != rows * cols {
+            return Err(FmmError::SizeMismatch { expected: rows * cols, got: free.len() });
+        }
+        let pw = cols + 2 * PAD;
+        let total = (rows + 2 * PAD).checked_mul(pw).ok_or(FmmError::TooLarge)?;
+        if total > u32::MAX as usize {
+            return Err(FmmError::TooLarge);
+        }
+        self.rows = rows;
+        self.cols = cols;
+        self.pw = pw;
+        self.d.clear();
+        self.d.resize(total, INF);
+        for r in 0..rows {
+            let base = (r + PAD) * pw + PAD;
+            let row = &free[r * cols..(r + 1) * cols];
+            for (t, &f) in self.d[base..base + cols].iter_mut().zip(row) {
+                *t = if f > 0 { -INF } else { INF };
+            }
+        }
+        self.queue.clear();
+        Ok(())
+    }
+
+    fn seed(&mut self, r: usize, c: usize) {
+        let p = self.pidx(r, c);
+        if self.d[p].to_bits() != (-0.0f32).to_bits() {
+            self.d[p] = -0.0;
+            self.queue.push(0.0, p as u32, INF);
+        }
+    }
+
+    /// Recompute a non-final neighbour and keep the smaller value.
+    #[inline(always)]
+    fn relax(&mut self, n: usize, second: bool, pushes: &mut usize) {
+        let x = self.d[n];
+        if x.is_sign_negative() {
+            let old = -x;
+            let t = update(&self.d, n, self.pw, second);
+            if t < old {
+                self.d[n] = -t;
+                self.queue.push(t, n as u32, old);
+                *pushes += 1;
+            }
+        }
+    }
+
+    /// scikit-fmm also re-solves the cell two steps away once `p` freezes ("jump" update).
+    /// Its stencil through `mid` is monotone only if d[p] <= d[mid], and cells freeze in
+    /// non-decreasing order, so that can only happen on a tie: skip everything else.
+    #[inline(always)]
+    fn relax_far(&mut self, v: f32, mid: usize, n2: usize, pushes: &mut usize) {
+        if self.d[mid] == v && self.d[n2] > -INF {
+            self.relax(n2, true, pushes);
+        }
+    }
+
+    fn run(&mut self, seeded: usize, opts: &SolveOptions) -> Result<SolveStats, FmmError> {
+        if seeded == 0 {
+            return Err(FmmError::NoSource);
+        }
+        let second = opts.order == Order::Second;
+        let limit = opts.max_distance;
+        let target = opts.stop_at.map(|(r, c)| {
+            if r < self.rows && c < self.cols {
+                self.pidx(r, c)
+            } else {
+                usize::MAX
+            }
+        });
+        let pw = self.pw;
+        let mut stats = SolveStats { sources: seeded, ..SolveStats::default() };
+        let mut pushes = seeded;
+        loop {
+            let d = &self.d;
+            let live = |i: u32| {
+                let x = d[i as usize];
+                x.is_sign_negative().then_some(-x)
+            };
+            let Some((v, p)) = self.queue.pop(live) else { break };
+            let p = p as usize;
+            let x = self.d[p];
+            if !x.is_sign_negative() || -x != v {
+                continue; // stale: the cell is final or its key has changed since
+            }
+            if v > limit {
+                stats.hit_limit = true;
+                break;
+            }
+            self.d[p] = v;
+            stats.frozen += 1;
+            if target == Some(p) {
+                stats.reached_target = true;
+                break;
+            }
+            self.relax(p - 1, second, &mut pushes);
+            self.relax(p + 1, second, &mut pushes);
+            self.relax(p - pw, second, &mut pushes);
+            self.relax(p + pw, second, &mut pushes);
+            if second {
+                self.relax_far(v, p - 1, p - 2, &mut pushes);
+                self.relax_far(v, p + 1, p + 2, &mut pushes);
+                self.relax_far(v, p - pw, p - 2 * pw, &mut pushes);
+                self.relax_far(v, p + pw, p + 2 * pw, &mut pushes);
+            }
+        }
+        // Cells left in the band by an early stop are not final: report them unreachable.
+        if stats.hit_limit || stats.reached_target {
+            for x in &mut self.d {
+                if x.is_sign_negative() {
+                    *x = -INF;
+                }
+            }
+        }
+        stats.pushes = pushes;
+        Ok(stats)
+    }
+}

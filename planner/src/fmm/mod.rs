@@ -1,0 +1,98 @@
+//! Fast marching method (Sethian) for geodesic distance on an occupancy grid.
+//!
+//! Unit speed, dx = 1 cell, multi-source (sources are 0), obstacles impassable, second-order
+//! upwind stencil where available (scikit-fmm's default `order=2`), first order elsewhere.
+//! Unreachable cells are +inf internally; `write_field` can map them to NaN.
+
+mod marcher;
+mod bucket_queue;
+mod stencil;
+
+pub use marcher::FastMarcher;
+
+
+/// Stencil order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Order {
+    First,
+    #[default]
+    Second,
+}
+
+impl Order {
+    pub fn from_number(n: u32) -> Option<Self> {
+        match n {
+            1 => Some(Order::First),
+            2 => Some(Order::Second),
+            _ => None,
+        }
+    }
+
+    pub fn number(self) -> u32 {
+        match self {
+            Order::First => 1,
+            Order::Second => 2,
+        }
+    }
+}
+
+/// Where the front starts.
+#[derive(Debug, Clone, Copy)]
+pub enum Sources<'a> {
+    /// Row-major mask, > 0 = source.
+    Mask(&'a [u8]),
+    /// Explicit (row, col) cells.
+    Cells(&'a [(usize, usize)]),
+}
+
+/// Per-solve options.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SolveOptions {
+    pub order: Order,
+    /// Stop once the front passes this distance (cells); farther cells stay +inf.
+    pub max_distance: f32,
+    /// Stop as soon as this (row, col) is final (e.g. the agent cell for the local policy).
+    pub stop_at: Option<(usize, usize)>,
+}
+
+impl Default for SolveOptions {
+    fn default() -> Self {
+        Self { order: Order::Second, max_distance: f32::INFINITY, stop_at: None }
+    }
+}
+
+/// What one solve did.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct SolveStats {
+    pub sources: usize,
+    pub frozen: usize,
+    pub pushes: usize,
+    pub reached_target: bool,
+    pub hit_limit: bool,
+}
+
+/// Bad input to a solve; never a panic.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum FmmError {
+    SizeMismatch { expected: usize, got: usize },
+    SourceOutOfRange { row: usize, col: usize },
+    NoSource,
+    TooLarge,
+}
+
+impl std::fmt::Display for FmmError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            FmmError::SizeMismatch { expected, got } => {
+                write!(f, "grid size mismatch: expected {expected} cells, got {got}")
+            }
+            FmmError::SourceOutOfRange { row, col } => {
+                write!(f, "source cell ({row}, {col}) is outside the grid")
+            }
+            FmmError::NoSource => write!(f, "no source cell"),
+            FmmError::TooLarge => write!(f, "grid too large"),
+        }
+    }
+}
+
+impl std::error::Error for FmmError {}

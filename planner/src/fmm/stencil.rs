@@ -1,0 +1,108 @@
+//! Upwind eikonal updates on a padded grid (unit speed, dx = 1 cell).
+//!
+//! One padded f32 array `d` holds the whole marching state, 4 bytes a cell so a 480x480 map
+//! stays in L2:
+//! - frozen (final) cell: its distance, >= 0 and finite;
+//! - narrow band / far cell: the tentative distance negated (far = -inf, a source = -0.0);
+//! - obstacle or pad: +inf.
+//!
+//! Pads are two cells wide, so the second-order stencil needs no bounds check.
+
+pub const INF: f32 = f32::INFINITY;
+
+/// The value a stencil sees: the distance if frozen, +inf otherwise (sign bit or inf/NaN).
+#[inline(always)]
+pub fn frozen_value(x: f32) -> f32 {
+    if x.to_bits() < 0x7f80_0000 {
+        x
+    } else {
+        INF
+    }
+}
+
+/// True when the cell is final.
+#[inline(always)]
+pub fn is_frozen(x: f32) -> bool {
+    x.to_bits() < 0x7f80_0000
+}
+
+/// One axis of the stencil: the equation term is `alpha * (t - centre)^2`.
+#[derive(Clone, Copy)]
+struct Term {
+    alpha: f32,
+    centre: f32,
+}
+
+/// The upwind term along one axis with stride `s`. Second order (scikit-fmm's default) when
+/// the next cell on the chosen side is frozen and not larger (monotone), else first order.
+#[inline(always)]
+fn axis_term(d: &[f32], p: usize, s: usize, second: bool) -> Term {
+    let a = frozen_value(d[p - s]);
+    let b = frozen_value(d[p + s]);
+    let (v1, v2) = if a <= b { (a, d[p - 2 * s]) } else { (b, d[p + 2 * s]) };
+    let v2 = frozen_value(v2);
+    if second && v2 <= v1 && v1 < INF {
+        // v2 <= v1 < inf implies v2 is finite and frozen. (4 v1 - v2) / 3 written as an
+        // offset from v1 so f32 rounding stays unbiased far from the source.
+        Term { alpha: 2.25, centre: v1 + (v1 - v2) * (1.0 / 3.0) }
+    } else {
+        Term { alpha: 1.0, centre: v1 }
+    }
+}
+
+/// Solve sum alpha_k (t - centre_k)^2 = 1 over the upwind axes.
+#[inline(always)]
+fn solve(x: Term, y: Term) -> f32 {
+    let (lo, hi) = if x.centre <= y.centre { (x, y) } else { (y, x) };
+    if lo.centre == INF {
+        return INF;
+    }
+    let inv = if lo.alpha == 1.0 { 1.0 } else { 2.0 / 3.0 };
+    let t1 = lo.centre + inv;
+    let d = hi.centre - lo.centre;
+    // The second axis is upwind only if the one-axis answer lies beyond its centre.
+    if t1 <= hi.centre {
+        return t1;
+    }
+    // Shift by lo.centre so the quadratic has small coefficients (no cancellation far away).
+    // A root in [d, inv] exists because f(d) < 0 <= f(inv).
+    let a = lo.alpha + hi.alpha;
+    let b = -2.0 * hi.alpha * d;
+    let c = hi.alpha * d * d - 1.0;
+    let det = (b * b - 4.0 * a * c).max(0.0);
+    // 1 / (2a) for a in {2, 3.25, 4.5}: a select instead of a division.
+    let inv2a = if a == 2.0 {
+        0.25
+    } else if a == 4.5 {
+        1.0 / 9.0
+    } else {
+        1.0 / 6.5
+    };
+    let u = (-b + det.sqrt()) * inv2a;
+    lo.centre + u.max(d)
+}
+
+/// Tentative distance of padded cell `p` from its frozen neighbours.
+#[inline(always)]
+pub fn update(d: &[f32], p: usize, pw: usize, second: bool) -> f32 {
+    let x = axis_term(d, p, 1, second);
+    let y = axis_term(d, p, pw, second);
+    solve(x, y)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn diagonal_first_order() {
+        let t = solve(Term { alpha: 1.0, centre: 1.0 }, Term { alpha: 1.0, centre: 1.0 });
+        assert!((t - (1.0 + std::f32::consts::FRAC_1_SQRT_2)).abs() < 1e-6);
+    }
+
+    #[test]
+    fn non_upwind_axis_ignored() {
+        let t = solve(Term { alpha: 1.0, centre: 0.0 }, Term { alpha: 1.0, centre: 1.2 });
+        assert_eq!(t, 1.0);
+    }
+}
