@@ -64,21 +64,35 @@ impl BenchFrame {
 fn read_f32(path: &Path, n: usize) -> Result<Vec<f32>, String> {
     let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
     if bytes.len() != 4 * n {
-        return Err(format!("{}: {} bytes, expected {}", path.display(), bytes.len(), 4 * n));
+        return Err(format!(
+            "{}: {} bytes, expected {}",
+            path.display(),
+            bytes.len(),
+            4 * n
+        ));
     }
-    Ok(bytes.chunks_exact(4).map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]])).collect())
+    Ok(bytes
+        .chunks_exact(4)
+        .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+        .collect())
 }
 
 /// Loads a `semexp_map_bench.py dump` frame from its JSON header.
 pub fn load_semexp_dump(json_path: &Path) -> Result<BenchFrame, String> {
-    let text = std::fs::read_to_string(json_path).map_err(|e| format!("{}: {e}", json_path.display()))?;
-    let h: serde_json::Value = serde_json::from_str(&text).map_err(|e| format!("{}: {e}", json_path.display()))?;
-    let num = |v: &serde_json::Value, what: &str| v.as_f64().ok_or(format!("header field {what} missing"));
+    let text =
+        std::fs::read_to_string(json_path).map_err(|e| format!("{}: {e}", json_path.display()))?;
+    let h: serde_json::Value =
+        serde_json::from_str(&text).map_err(|e| format!("{}: {e}", json_path.display()))?;
+    let num = |v: &serde_json::Value, what: &str| {
+        v.as_f64().ok_or(format!("header field {what} missing"))
+    };
     let w = num(&h["frame_w"], "frame_w")? as usize;
     let hh = num(&h["frame_h"], "frame_h")? as usize;
     let dir = json_path.parent().unwrap_or(Path::new("."));
     let file = |key: &str| -> Result<std::path::PathBuf, String> {
-        let f = h["files"][key]["file"].as_str().ok_or(format!("header files.{key} missing"))?;
+        let f = h["files"][key]["file"]
+            .as_str()
+            .ok_or(format!("header files.{key} missing"))?;
         Ok(dir.join(f))
     };
     let depth_cm = read_f32(&file("depth_cm")?, w * hh)?;
@@ -101,7 +115,8 @@ pub fn load_semexp_dump(json_path: &Path) -> Result<BenchFrame, String> {
         }
     }
     let pose = &h["pose_after_m_m_deg"];
-    let mut intrinsics = Intrinsics::new(w as u32, hh as u32, num(&h["hfov_deg"], "hfov_deg")? as f32);
+    let mut intrinsics =
+        Intrinsics::new(w as u32, hh as u32, num(&h["hfov_deg"], "hfov_deg")? as f32);
     intrinsics.max_depth_m = 5.0;
     Ok(BenchFrame {
         name: h["name"].as_str().unwrap_or("frame").to_string(),
@@ -129,25 +144,58 @@ pub struct Timing {
 fn timing(mut xs: Vec<f64>) -> Timing {
     xs.sort_by(f64::total_cmp);
     let at = |q: f64| xs[((q * xs.len() as f64).ceil() as usize).clamp(1, xs.len()) - 1];
-    Timing { median_ms: at(0.5), p99_ms: at(0.99) }
+    Timing {
+        median_ms: at(0.5),
+        p99_ms: at(0.99),
+    }
+}
+
+/// A clock for one iteration: this thread's CPU time on Linux (the machine is shared: CPU time
+/// leaves out preemption, as the reference benchmarks quote), wall time elsewhere.
+fn now_ms() -> f64 {
+    #[cfg(target_os = "linux")]
+    {
+        #[repr(C)]
+        struct Timespec {
+            sec: i64,
+            nsec: i64,
+        }
+        extern "C" {
+            fn clock_gettime(clock: i32, ts: *mut Timespec) -> i32;
+        }
+        const CLOCK_THREAD_CPUTIME_ID: i32 = 3;
+        let mut ts = Timespec { sec: 0, nsec: 0 };
+        // SAFETY: a valid out pointer; the call only writes the struct.
+        if unsafe { clock_gettime(CLOCK_THREAD_CPUTIME_ID, &mut ts) } == 0 {
+            return ts.sec as f64 * 1e3 + ts.nsec as f64 * 1e-6;
+        }
+    }
+    use std::sync::OnceLock;
+    static T0: OnceLock<Instant> = OnceLock::new();
+    T0.get_or_init(Instant::now).elapsed().as_secs_f64() * 1e3
 }
 
 /// Times `repeat` updates of one frame, each followed by a window copy (what a process does per
-/// frame); returns (update, copy, update + copy).
-pub fn time_frame(f: &BenchFrame, params: &MapParams, repeat: usize, warmup: usize) -> Result<[Timing; 3], String> {
+/// frame); returns (update, copy, update + copy) in thread CPU milliseconds.
+pub fn time_frame(
+    f: &BenchFrame,
+    params: &MapParams,
+    repeat: usize,
+    warmup: usize,
+) -> Result<[Timing; 3], String> {
     let mut m = Mapper::new(params.clone())?;
     let mut buf = vec![0u8; m.window_len()];
     let (mut up, mut cp, mut tot) = (Vec::new(), Vec::new(), Vec::new());
     for i in 0..warmup + repeat.max(1) {
-        let t0 = Instant::now();
+        let t0 = now_ms();
         m.update(&f.frame(), &f.pose).map_err(|e| e.to_string())?;
-        let t1 = Instant::now();
+        let t1 = now_ms();
         m.copy_window(&mut buf).map_err(|e| e.to_string())?;
-        let t2 = Instant::now();
+        let t2 = now_ms();
         if i >= warmup {
-            up.push((t1 - t0).as_secs_f64() * 1e3);
-            cp.push((t2 - t1).as_secs_f64() * 1e3);
-            tot.push((t2 - t0).as_secs_f64() * 1e3);
+            up.push(t1 - t0);
+            cp.push(t2 - t1);
+            tot.push(t2 - t0);
         }
     }
     Ok([timing(up), timing(cp), timing(tot)])
@@ -163,7 +211,9 @@ pub fn bench_cli(args: &[String]) -> Result<String, String> {
             "--frame" => frame = Some(val()?.clone()),
             "--repeat" => repeat = val()?.parse().map_err(|e| format!("--repeat: {e}"))?,
             "--warmup" => warmup = val()?.parse().map_err(|e| format!("--warmup: {e}"))?,
-            "-h" | "--help" => return Ok("usage: map_bench [--frame NAME.json] [--repeat N] [--warmup W]".into()),
+            "-h" | "--help" => {
+                return Ok("usage: map_bench [--frame NAME.json] [--repeat N] [--warmup W]".into())
+            }
             other => return Err(format!("unknown argument {other}")),
         }
     }
@@ -178,9 +228,20 @@ pub fn bench_cli(args: &[String]) -> Result<String, String> {
     }
     let k = Intrinsics::default();
     let scene = Scene::bench_room();
-    let mut out = String::from("scene            stage         median_ms  p99_ms\n");
-    for (name, pitch) in [("room level", 0.0f32), ("room pitch -30", -30f32.to_radians())] {
-        let pose = CameraPose { x: 0.0, y: 0.0, z: 0.88, yaw: 0.0, pitch };
+    let mut out = String::from(
+        "scene            stage         median_ms  p99_ms   (thread CPU time per frame)\n",
+    );
+    for (name, pitch) in [
+        ("room level", 0.0f32),
+        ("room pitch -30", -30f32.to_radians()),
+    ] {
+        let pose = CameraPose {
+            x: 0.0,
+            y: 0.0,
+            z: 0.88,
+            yaw: 0.0,
+            pitch,
+        };
         let r = scene.render(&k, &pose);
         let f = BenchFrame {
             name: name.into(),
@@ -192,7 +253,10 @@ pub fn bench_cli(args: &[String]) -> Result<String, String> {
         };
         let t = time_frame(&f, &params, repeat, warmup)?;
         for (stage, x) in ["update", "window copy", "update+copy"].iter().zip(t) {
-            out += &format!("{name:<16} {stage:<13} {:>9.3} {:>7.3}\n", x.median_ms, x.p99_ms);
+            out += &format!(
+                "{name:<16} {stage:<13} {:>9.3} {:>7.3}\n",
+                x.median_ms, x.p99_ms
+            );
         }
     }
     let m = Mapper::new(params.clone())?;

@@ -9,8 +9,8 @@
 //! obstacle. Comparing forward distances (not ranges) needs no square root: within one bin the
 //! bearing is constant. Max-range pixels only count when `max_range_carves` is set.
 
-use crate::projector::{FrameFactors, BEARING_BINS};
 use crate::project::BearingBins;
+use crate::projector::{FrameFactors, BEARING_BINS};
 
 /// Marks explored cells (value 255) and returns how many were newly explored.
 #[allow(clippy::too_many_arguments)]

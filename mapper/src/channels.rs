@@ -52,37 +52,43 @@ pub fn channel_table(categories: &[u8]) -> Vec<ChannelInfo> {
     let mut t: Vec<ChannelInfo> = fixed
         .iter()
         .map(|&(kind, name)| (kind, category::VOID, name))
-        .chain(categories.iter().map(|&c| (ChannelKind::Object, c, category::name(c))))
-        .chain(std::iter::once((ChannelKind::Stairs, category::STAIRS, "stairs")))
+        .chain(
+            categories
+                .iter()
+                .map(|&c| (ChannelKind::Object, c, category::name(c))),
+        )
+        .chain(std::iter::once((
+            ChannelKind::Stairs,
+            category::STAIRS,
+            "stairs",
+        )))
         .enumerate()
-        .map(|(index, (kind, category, name))| ChannelInfo { index, kind, category, name })
+        .map(|(index, (kind, category, name))| ChannelInfo {
+            index,
+            kind,
+            category,
+            name,
+        })
         .collect();
     t.shrink_to_fit();
     t
 }
 
-/// Per category id: which semantic plane (0 = first object channel) it feeds and the height band
-/// it must fall in. Unmapped ids get an empty band, so the projection needs no branch for them.
+/// Per category id: which semantic plane (0 = first object channel) it feeds, or `UNMAPPED`.
 #[derive(Debug, Clone)]
 pub(crate) struct CategoryLut {
     pub plane: [u8; 256],
-    pub lo: [f32; 256],
-    pub hi: [f32; 256],
 }
 
 impl CategoryLut {
-    pub fn new(categories: &[u8], obj_band: (f32, f32), stairs_band: (f32, f32)) -> Self {
-        let mut lut = Self { plane: [0; 256], lo: [f32::INFINITY; 256], hi: [f32::NEG_INFINITY; 256] };
-        for (k, &c) in categories.iter().enumerate() {
-            lut.set(c, k, obj_band);
-        }
-        lut.set(category::STAIRS, categories.len(), stairs_band);
-        lut
-    }
+    pub const UNMAPPED: u8 = u8::MAX;
 
-    fn set(&mut self, id: u8, plane: usize, band: (f32, f32)) {
-        self.plane[id as usize] = plane as u8;
-        self.lo[id as usize] = band.0;
-        self.hi[id as usize] = band.1;
+    pub fn new(categories: &[u8]) -> Self {
+        let mut plane = [Self::UNMAPPED; 256];
+        for (k, &c) in categories.iter().enumerate() {
+            plane[c as usize] = k as u8;
+        }
+        plane[category::STAIRS as usize] = categories.len() as u8;
+        Self { plane }
     }
 }

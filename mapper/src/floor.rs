@@ -121,7 +121,13 @@ const SETTLED_SPREAD_M: f32 = 0.1;
 impl FloorTracker {
     pub fn new(change_m: f32, match_m: f32, confirm: u32) -> Self {
         let confirm = confirm.max(1);
-        Self { change_m, match_m, confirm, away: 0, recent: Vec::with_capacity(confirm as usize) }
+        Self {
+            change_m,
+            match_m,
+            confirm,
+            away: 0,
+            recent: Vec::with_capacity(confirm as usize),
+        }
     }
 
     /// Observes one ground height against the floor heights and the current floor. A provisional
@@ -164,7 +170,11 @@ impl FloorTracker {
             return None;
         }
         let lo = self.recent.iter().copied().fold(f32::INFINITY, f32::min);
-        let hi = self.recent.iter().copied().fold(f32::NEG_INFINITY, f32::max);
+        let hi = self
+            .recent
+            .iter()
+            .copied()
+            .fold(f32::NEG_INFINITY, f32::max);
         (hi - lo < SETTLED_SPREAD_M).then_some(0.5 * (lo + hi))
     }
 

@@ -31,7 +31,7 @@ pub use floor::FloorMap;
 pub use mapper::{Frame, MapError, Mapper};
 pub use params::MapParams;
 pub use project::{CellBox, PixelCounts};
+pub use projector::Projector;
 pub use stairs::StairRegion;
 pub use summary::{CategoryEvidence, MapSummary, StairsLocation};
 pub use window::WindowHeader;
-pub use projector::Projector;

@@ -27,7 +27,12 @@ pub struct Frame<'a> {
 #[derive(Debug, Clone, PartialEq)]
 pub enum MapError {
     /// A frame buffer does not match `width * height` of its intrinsics.
-    FrameSize { expected: usize, depth: usize, category: usize, confidence: usize },
+    FrameSize {
+        expected: usize,
+        depth: usize,
+        category: usize,
+        confidence: usize,
+    },
     /// Zero size, non-finite or non-positive field of view or max depth.
     BadIntrinsics,
     /// A NaN/inf pose: the frame is dropped (counted in `Mapper::rejected_poses`).
@@ -82,17 +87,21 @@ impl Mapper {
     pub fn new(params: MapParams) -> Result<Self, String> {
         params.validate()?;
         let channels = channels::channel_table(&params.categories);
-        let lut = CategoryLut::new(
-            &params.categories,
-            (params.object_min_h_m, params.object_max_h_m),
-            (params.stairs_min_h_m, params.stairs_max_h_m),
-        );
+        let lut = CategoryLut::new(&params.categories);
         let summary = MapSummary {
-            categories: params.categories.iter().map(|&category| CategoryEvidence { category, cells: 0 }).collect(),
+            categories: params
+                .categories
+                .iter()
+                .map(|&category| CategoryEvidence { category, cells: 0 })
+                .collect(),
             ..MapSummary::default()
         };
         Ok(Self {
-            tracker: FloorTracker::new(params.floor_change_m, params.floor_match_m, params.floor_confirm_updates),
+            tracker: FloorTracker::new(
+                params.floor_change_m,
+                params.floor_match_m,
+                params.floor_confirm_updates,
+            ),
             growth: Growth::new(params.growth_window),
             crossed: vec![0; params.categories.len() + 1],
             channels,
@@ -237,6 +246,8 @@ impl Mapper {
             explored_lo: p.explored_min_h_m,
             obstacle_lo: p.obstacle_min_h_m,
             obstacle_hi: p.obstacle_max_h_m,
+            object_band: (p.object_min_h_m, p.object_max_h_m),
+            stairs_band: (p.stairs_min_h_m, p.stairs_max_h_m),
             min_conf: p.min_confidence,
             evidence_before: p.evidence_min_points - 1,
             max_range_carves: p.max_range_carves,
@@ -250,7 +261,14 @@ impl Mapper {
             stairs_box: &mut floor.stairs_box,
             bins: &mut self.bins,
         };
-        let pixels = project(&cfg, frame.depth_m, frame.category, frame.confidence, &mut self.row, &mut out);
+        let pixels = project(
+            &cfg,
+            frame.depth_m,
+            frame.category,
+            frame.confidence,
+            &mut self.row,
+            &mut out,
+        );
         floor.explored_cells += carve(
             explored,
             n,
@@ -269,11 +287,21 @@ impl Mapper {
         let stairs_plane = p.categories.len();
         if self.crossed[stairs_plane] > 0 {
             let plane = floor.plane(channels::FIRST_OBJECT + stairs_plane);
-            floor.stairs_region =
-                largest_region(plane, n, floor.stairs_box, p.evidence_min_points, &mut self.stair_scratch);
+            floor.stairs_region = largest_region(
+                plane,
+                n,
+                floor.stairs_box,
+                p.evidence_min_points,
+                &mut self.stair_scratch,
+            );
         }
-        floor.window_rc =
-            window::recentre(floor.window_rc, self.agent_rc, n, p.window_cells, p.recentre_margin_cells);
+        floor.window_rc = window::recentre(
+            floor.window_rc,
+            self.agent_rc,
+            n,
+            p.window_cells,
+            p.recentre_margin_cells,
+        );
         self.fill_summary(floor_changed, pixels);
         Ok(&self.summary)
     }
@@ -282,7 +310,13 @@ impl Mapper {
     fn track_floor(&mut self, ground: f32) -> bool {
         let p = &self.params;
         if self.floors.is_empty() {
-            self.floors.push(FloorMap::new(0, ground, p.full_cells, self.channels.len(), p.window_cells));
+            self.floors.push(FloorMap::new(
+                0,
+                ground,
+                p.full_cells,
+                self.channels.len(),
+                p.window_cells,
+            ));
             self.current = 0;
             return true;
         }
@@ -291,10 +325,22 @@ impl Mapper {
             FloorDecision::Switch(id) => Some(id),
             FloorDecision::New => {
                 let id = self.floors.len();
-                let mut f = FloorMap::new(id, ground, p.full_cells, self.channels.len(), p.window_cells);
+                let mut f = FloorMap::new(
+                    id,
+                    ground,
+                    p.full_cells,
+                    self.channels.len(),
+                    p.window_cells,
+                );
                 f.provisional = true;
                 // start the new floor's window where the agent is
-                f.window_rc = window::recentre((0, 0), self.agent_rc, p.full_cells, p.window_cells, p.full_cells);
+                f.window_rc = window::recentre(
+                    (0, 0),
+                    self.agent_rc,
+                    p.full_cells,
+                    p.window_cells,
+                    p.full_cells,
+                );
                 self.floors.push(f);
                 Some(id)
             }
@@ -375,7 +421,10 @@ impl Mapper {
     pub fn copy_window(&self, dst: &mut [u8]) -> Result<WindowHeader, MapError> {
         let hdr = self.window_header().ok_or(MapError::NotStarted)?;
         if dst.len() != self.window_len() {
-            return Err(MapError::BufferSize { expected: self.window_len(), got: dst.len() });
+            return Err(MapError::BufferSize {
+                expected: self.window_len(),
+                got: dst.len(),
+            });
         }
         window::copy(&self.floors[self.current], self.params.window_cells, dst);
         Ok(hdr)
@@ -390,7 +439,12 @@ fn agent_block(n: usize, rc: (f32, f32), r: usize) -> Option<crate::project::Cel
     if ar + hi < 0 || ac + hi < 0 || ar + lo >= n as i64 || ac + lo >= n as i64 {
         return None;
     }
-    Some(crate::project::CellBox { r0: clip(ar + lo), r1: clip(ar + hi), c0: clip(ac + lo), c1: clip(ac + hi) })
+    Some(crate::project::CellBox {
+        r0: clip(ar + lo),
+        r1: clip(ar + hi),
+        c0: clip(ac + lo),
+        c1: clip(ac + hi),
+    })
 }
 
 fn fill_box(plane: &mut [u8], n: usize, b: crate::project::CellBox, v: u8) -> u32 {
@@ -415,7 +469,9 @@ fn clear_agent(f: &mut FloorMap) {
 fn mark_agent(f: &mut FloorMap, rc: (f32, f32), radius: usize) {
     clear_agent(f);
     let n = f.n;
-    let Some(b) = agent_block(n, rc, radius) else { return };
+    let Some(b) = agent_block(n, rc, radius) else {
+        return;
+    };
     fill_box(f.plane_mut(channels::CURRENT_POSITION), n, b, 255);
     fill_box(f.plane_mut(channels::PAST_POSITIONS), n, b, 255);
     f.explored_cells += fill_box(f.plane_mut(channels::EXPLORED), n, b, 255);
@@ -427,6 +483,10 @@ fn near_stairs(f: &FloorMap, stairs_ch: usize, rc: (f32, f32), thr: u8) -> bool 
     let n = f.n;
     let plane = f.plane(stairs_ch);
     agent_block(n, rc, 5).is_some_and(|b| {
-        (b.r0..=b.r1).any(|r| plane[r as usize * n + b.c0 as usize..=r as usize * n + b.c1 as usize].iter().any(|&v| v >= thr))
+        (b.r0..=b.r1).any(|r| {
+            plane[r as usize * n + b.c0 as usize..=r as usize * n + b.c1 as usize]
+                .iter()
+                .any(|&v| v >= thr)
+        })
     })
 }

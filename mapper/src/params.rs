@@ -99,14 +99,19 @@ impl MapParams {
             && self.evidence_min_points > 0
             && self.floor_match_m < self.floor_change_m
             && self.growth_window > 0
-            && self.full_cells.checked_mul(self.full_cells).is_some_and(|n| n < i32::MAX as usize);
+            && self
+                .full_cells
+                .checked_mul(self.full_cells)
+                .is_some_and(|n| n < i32::MAX as usize);
         if !ok {
             return Err(format!("invalid map parameters: {self:?}"));
         }
         let mut seen = [false; 256];
         for &c in &self.categories {
             if object_index(c).is_none() || std::mem::replace(&mut seen[c as usize], true) {
-                return Err(format!("category id {c} is not an object id or is repeated"));
+                return Err(format!(
+                    "category id {c} is not an object id or is repeated"
+                ));
             }
         }
         Ok(())

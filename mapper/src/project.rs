@@ -3,7 +3,7 @@
 
 use crate::channels::CategoryLut;
 use crate::projector::{FrameFactors, BEARING_BINS};
-use mfnp_shared::category::STAIRS;
+use mfnp_shared::category::{OBJECT_BASE, STAIRS};
 
 /// Pixel outcome counts of one frame.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -30,7 +30,12 @@ pub struct CellBox {
 }
 
 impl CellBox {
-    pub const EMPTY: Self = Self { r0: u32::MAX, r1: 0, c0: u32::MAX, c1: 0 };
+    pub const EMPTY: Self = Self {
+        r0: u32::MAX,
+        r1: 0,
+        c0: u32::MAX,
+        c1: 0,
+    };
 
     pub fn is_empty(&self) -> bool {
         self.r0 > self.r1
@@ -54,7 +59,10 @@ pub(crate) struct BearingBins {
 
 impl BearingBins {
     pub fn new() -> Self {
-        Self { near_obstacle: vec![f32::INFINITY; BEARING_BINS], far_return: vec![0.0; BEARING_BINS] }
+        Self {
+            near_obstacle: vec![f32::INFINITY; BEARING_BINS],
+            far_return: vec![0.0; BEARING_BINS],
+        }
     }
 
     pub fn reset(&mut self) {
@@ -76,6 +84,9 @@ pub(crate) struct PassConfig<'a> {
     pub explored_lo: f32,
     pub obstacle_lo: f32,
     pub obstacle_hi: f32,
+    /// Height bands for object and stair evidence.
+    pub object_band: (f32, f32),
+    pub stairs_band: (f32, f32),
     pub min_conf: u8,
     /// `evidence_min_points - 1`: the count a cell has just before it starts to count.
     pub evidence_before: u8,
@@ -96,28 +107,55 @@ pub(crate) struct PassOutput<'a> {
     pub bins: &'a mut BearingBins,
 }
 
-/// Per-row scratch of the vectorisable first phase.
+/// Per-row scratch of the vectorisable first phase, plus the column accumulators of the bins.
 pub(crate) struct RowScratch {
     idx: Vec<u32>,
     fwd: Vec<f32>,
-    h: Vec<f32>,
+    near: Vec<f32>,
     bin: Vec<u32>,
+    /// Obstacle point in the map (0/1).
     obstacle: Vec<u8>,
-    point: Vec<u8>,
+    /// Candidate for a semantic plane: in the map, confident, object or stair id in its band.
+    semantic: Vec<u8>,
+    /// Rows whose bin index per column is (nearly) identical are reduced column-wise
+    /// (vectorised) and scattered into the bins once: for a level camera once per frame.
+    block_bin: Vec<u32>,
+    block_far: Vec<f32>,
+    block_near: Vec<f32>,
+    block_open: bool,
 }
 
 impl RowScratch {
     pub fn new() -> Self {
-        Self { idx: Vec::new(), fwd: Vec::new(), h: Vec::new(), bin: Vec::new(), obstacle: Vec::new(), point: Vec::new() }
+        Self {
+            idx: Vec::new(),
+            fwd: Vec::new(),
+            near: Vec::new(),
+            bin: Vec::new(),
+            obstacle: Vec::new(),
+            semantic: Vec::new(),
+            block_bin: Vec::new(),
+            block_far: Vec::new(),
+            block_near: Vec::new(),
+            block_open: false,
+        }
     }
 
     fn resize(&mut self, w: usize) {
-        self.idx.resize(w, 0);
-        self.fwd.resize(w, 0.0);
-        self.h.resize(w, 0.0);
-        self.bin.resize(w, 0);
+        for v in [&mut self.idx, &mut self.bin, &mut self.block_bin] {
+            v.resize(w, 0);
+        }
+        for v in [
+            &mut self.fwd,
+            &mut self.near,
+            &mut self.block_far,
+            &mut self.block_near,
+        ] {
+            v.resize(w, 0.0);
+        }
         self.obstacle.resize(w, 0);
-        self.point.resize(w, 0);
+        self.semantic.resize(w, 0);
+        self.block_open = false;
     }
 }
 
@@ -134,75 +172,171 @@ pub(crate) fn project(
     let f = cfg.f;
     let w = f.col_x.len();
     row.resize(w);
-    let (n, nn) = (cfg.n, cfg.n * cfg.n);
-    let stairs_plane = cfg.lut.plane[STAIRS as usize] as usize;
     let mut k = PixelCounts::default();
-    for (v, ((drow, crow), qrow)) in
-        depth.chunks_exact(w).zip(cat.chunks_exact(w)).zip(conf.chunks_exact(w)).enumerate()
+    for (v, ((drow, crow), qrow)) in depth
+        .chunks_exact(w)
+        .zip(cat.chunks_exact(w))
+        .zip(conf.chunks_exact(w))
+        .enumerate()
     {
-        let feeds_bins = f.row_inv_a[v] > 0.0;
-        let c = first_phase(cfg, v, drow, crow, row, &mut k);
-        k.mapped += c;
+        k.mapped += first_phase(cfg, v, drow, crow, qrow, row, &mut k);
         scatter_obstacles(row, out.obstacle);
-        for u in 0..w {
-            if row.point[u] == 0 || qrow[u] < cfg.min_conf {
-                continue;
-            }
-            let (ci, h) = (crow[u] as usize, row.h[u]);
-            if h >= cfg.lut.lo[ci] && h <= cfg.lut.hi[ci] {
-                let p = cfg.lut.plane[ci] as usize;
-                let i = row.idx[u] as usize;
-                let cell = &mut out.semantic[p * nn + i];
-                let old = *cell;
-                *cell = old.saturating_add(1);
-                if old == cfg.evidence_before {
-                    out.crossed[p] += 1;
-                    if p == stairs_plane {
-                        out.stairs_box.add((i / n) as u32, (i % n) as u32);
-                    }
-                }
-            }
-        }
-        if feeds_bins {
-            scatter_bins(row, out.bins);
+        scatter_semantic(cfg, crow, row, out);
+        if f.row_inv_a[v] > 0.0 {
+            accumulate_bins(row, out.bins);
         }
     }
+    flush_bins(row, out.bins);
     k
 }
 
-#[inline(never)]
-fn scatter_obstacles(row: &RowScratch, obstacle: &mut [u8]) {
-    for ((&i, &o), &p) in row.idx.iter().zip(&row.obstacle).zip(&row.point) {
-        // the add is 0 for non-obstacle pixels, and the index is valid for all
-        let cell = &mut obstacle[i as usize];
-        *cell = cell.saturating_add(o & p);
+/// Chunks of 16 flags that are all zero are skipped with one compare.
+#[inline(always)]
+fn for_each_set(flags: &[u8], mut f: impl FnMut(usize)) {
+    for (c, chunk) in flags.chunks(16).enumerate() {
+        if chunk.iter().fold(0u8, |a, &b| a | b) == 0 {
+            continue;
+        }
+        for (j, &b) in chunk.iter().enumerate() {
+            if b != 0 {
+                f(c * 16 + j);
+            }
+        }
     }
 }
 
+/// Obstacle counts; neighbouring pixels mostly hit the same cell, so runs are summed in a
+/// register instead of chaining read-modify-writes through memory.
 #[inline(never)]
-fn scatter_bins(row: &RowScratch, bins: &mut BearingBins) {
-    for ((&b, &fw), &o) in row.bin.iter().zip(&row.fwd).zip(&row.obstacle) {
+fn scatter_obstacles(row: &RowScratch, obstacle: &mut [u8]) {
+    let (mut prev, mut acc) = (0usize, 0u32);
+    for_each_set(&row.obstacle, |u| {
+        let i = row.idx[u] as usize;
+        if i != prev {
+            if acc > 0 {
+                let c = &mut obstacle[prev];
+                *c = (*c as u32 + acc).min(255) as u8;
+            }
+            (prev, acc) = (i, 0);
+        }
+        acc += 1;
+    });
+    if acc > 0 {
+        let c = &mut obstacle[prev];
+        *c = (*c as u32 + acc).min(255) as u8;
+    }
+}
+
+/// Semantic counts; like the obstacles, runs of pixels on the same cell of the same plane are
+/// summed first. The evidence threshold is crossed at most once per cell.
+#[inline(never)]
+fn scatter_semantic(cfg: &PassConfig, crow: &[u8], row: &RowScratch, out: &mut PassOutput) {
+    let nn = cfg.n * cfg.n;
+    let (mut prev, mut acc) = (0usize, 0u32);
+    for_each_set(&row.semantic, |u| {
+        let p = cfg.lut.plane[crow[u] as usize];
+        if p != CategoryLut::UNMAPPED {
+            let key = p as usize * nn + row.idx[u] as usize;
+            if key != prev {
+                add_semantic(cfg, out, prev, acc);
+                (prev, acc) = (key, 0);
+            }
+            acc += 1;
+        }
+    });
+    add_semantic(cfg, out, prev, acc);
+}
+
+#[inline(always)]
+fn add_semantic(cfg: &PassConfig, out: &mut PassOutput, key: usize, acc: u32) {
+    if acc == 0 {
+        return;
+    }
+    let cell = &mut out.semantic[key];
+    let old = *cell as u32;
+    *cell = (old + acc).min(255) as u8;
+    let before = cfg.evidence_before as u32;
+    if old <= before && old + acc > before {
+        let nn = cfg.n * cfg.n;
+        let (p, i) = (key / nn, key % nn);
+        out.crossed[p] += 1;
+        if p == cfg.lut.plane[STAIRS as usize] as usize {
+            out.stairs_box.add((i / cfg.n) as u32, (i % cfg.n) as u32);
+        }
+    }
+}
+
+/// Adds a row to the open block of identical bin rows, flushing the block if the bins differ.
+#[inline(never)]
+fn accumulate_bins(row: &mut RowScratch, bins: &mut BearingBins) {
+    if row.block_open && !bins_close(&row.bin, &row.block_bin) {
+        flush_bins(row, bins);
+    }
+    if !row.block_open {
+        std::mem::swap(&mut row.bin, &mut row.block_bin);
+        row.block_far.copy_from_slice(&row.fwd);
+        row.block_near.copy_from_slice(&row.near);
+        row.block_open = true;
+        return;
+    }
+    for (a, &b) in row.block_far.iter_mut().zip(&row.fwd) {
+        *a = if b > *a { b } else { *a };
+    }
+    for (a, &b) in row.block_near.iter_mut().zip(&row.near) {
+        *a = if b < *a { b } else { *a };
+    }
+}
+
+/// Rows whose bins differ by at most this many at every column share a block (the block uses
+/// its first row's bins): at most ~0.006 rad of bearing, under 3 cm at 5 m.
+const BIN_TOLERANCE: i32 = 2;
+
+fn bins_close(a: &[u32], b: &[u32]) -> bool {
+    a.iter()
+        .zip(b)
+        .fold(0i32, |m, (&x, &y)| m.max((x as i32 - y as i32).abs()))
+        <= BIN_TOLERANCE
+}
+
+fn flush_bins(row: &mut RowScratch, bins: &mut BearingBins) {
+    if !row.block_open {
+        return;
+    }
+    row.block_open = false;
+    for ((&b, &fw), &nr) in row
+        .block_bin
+        .iter()
+        .zip(&row.block_far)
+        .zip(&row.block_near)
+    {
         let b = b as usize;
         let far = &mut bins.far_return[b];
         *far = if fw > *far { fw } else { *far };
         let near = &mut bins.near_obstacle[b];
-        let cand = if o != 0 { fw } else { f32::INFINITY };
-        *near = if cand < *near { cand } else { *near };
+        *near = if nr < *near { nr } else { *near };
     }
 }
 
 /// Branch-free per-pixel geometry of one row; returns the mapped point count. On x86-64 the
 /// body is also compiled for AVX2+FMA and picked at run time (the baseline SSE2 build spills
 /// registers); aarch64 NEON is baseline.
-fn first_phase(cfg: &PassConfig, v: usize, drow: &[f32], crow: &[u8], row: &mut RowScratch, k: &mut PixelCounts) -> u32 {
+fn first_phase(
+    cfg: &PassConfig,
+    v: usize,
+    drow: &[f32],
+    crow: &[u8],
+    qrow: &[u8],
+    row: &mut RowScratch,
+    k: &mut PixelCounts,
+) -> u32 {
     #[cfg(target_arch = "x86_64")]
     {
         if has_avx2() {
             // SAFETY: the CPU supports AVX2 and FMA (checked above).
-            return unsafe { first_phase_avx2(cfg, v, drow, crow, row, k) };
+            return unsafe { first_phase_avx2(cfg, v, drow, crow, qrow, row, k) };
         }
     }
-    first_phase_generic(cfg, v, drow, crow, row, k)
+    first_phase_generic(cfg, v, drow, crow, qrow, row, k)
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -214,12 +348,28 @@ fn has_avx2() -> bool {
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-fn first_phase_avx2(cfg: &PassConfig, v: usize, drow: &[f32], crow: &[u8], row: &mut RowScratch, k: &mut PixelCounts) -> u32 {
-    first_phase_generic(cfg, v, drow, crow, row, k)
+fn first_phase_avx2(
+    cfg: &PassConfig,
+    v: usize,
+    drow: &[f32],
+    crow: &[u8],
+    qrow: &[u8],
+    row: &mut RowScratch,
+    k: &mut PixelCounts,
+) -> u32 {
+    first_phase_generic(cfg, v, drow, crow, qrow, row, k)
 }
 
 #[inline(always)]
-fn first_phase_generic(cfg: &PassConfig, v: usize, drow: &[f32], crow: &[u8], row: &mut RowScratch, k: &mut PixelCounts) -> u32 {
+fn first_phase_generic(
+    cfg: &PassConfig,
+    v: usize,
+    drow: &[f32],
+    crow: &[u8],
+    qrow: &[u8],
+    row: &mut RowScratch,
+    k: &mut PixelCounts,
+) -> u32 {
     let f = cfg.f;
     let (rx, ry, a, b) = (f.row_x[v], f.row_y[v], f.row_a[v], f.row_b[v]);
     let (ia, a2) = (f.row_inv_a[v], f.row_a2[v]);
@@ -227,11 +377,21 @@ fn first_phase_generic(cfg: &PassConfig, v: usize, drow: &[f32], crow: &[u8], ro
     let n = cfg.n as i32;
     let last_bin = (BEARING_BINS - 1) as f32;
     let w = drow.len();
-    let (mut invalid, mut maxr_n, mut beyond, mut outside, mut mapped) = (0u32, 0u32, 0u32, 0u32, 0u32);
-    let (idx, fwd, hs, bins, obs, pts) =
-        (&mut row.idx[..w], &mut row.fwd[..w], &mut row.h[..w], &mut row.bin[..w], &mut row.obstacle[..w], &mut row.point[..w]);
-    let (cx, cy, xu2, cb) = (&f.col_x[..w], &f.col_y[..w], &f.col_xu2[..w], &f.col_bin[..w]);
-    let crow = &crow[..w];
+    let (mut invalid, mut maxr_n, mut beyond, mut outside, mut mapped) =
+        (0u32, 0u32, 0u32, 0u32, 0u32);
+    let (idx, fwd, near) = (&mut row.idx[..w], &mut row.fwd[..w], &mut row.near[..w]);
+    let (bins, obs, sem) = (
+        &mut row.bin[..w],
+        &mut row.obstacle[..w],
+        &mut row.semantic[..w],
+    );
+    let (cx, cy, xu2, cb) = (
+        &f.col_x[..w],
+        &f.col_y[..w],
+        &f.col_xu2[..w],
+        &f.col_bin[..w],
+    );
+    let (crow, qrow) = (&crow[..w], &qrow[..w]);
     for u in 0..w {
         let raw = drow[u];
         // NaN fails both comparisons
@@ -246,17 +406,28 @@ fn first_phase_generic(cfg: &PassConfig, v: usize, drow: &[f32], crow: &[u8], ro
         let inmap = (fc >= 0.0) & (fc < nf) & (fr >= 0.0) & (fr < nf);
         let measured = valid & !maxr & inrange;
         let point = measured & inmap;
-        let carves = valid & inrange & (cfg.max_range_carves | !maxr);
+        // max-range rays may run past the vision range: the carve clamps to it
+        let carves = valid & ((inrange & !maxr) | (maxr & cfg.max_range_carves));
         let ret = carves & (h >= cfg.explored_lo) & (h <= cfg.obstacle_hi);
-        let ob = (h >= cfg.obstacle_lo) & (h <= cfg.obstacle_hi) & (crow[u] != STAIRS) & measured;
+        let c = crow[u];
+        let ob = (h >= cfg.obstacle_lo) & (h <= cfg.obstacle_hi) & (c != STAIRS) & point;
+        let (ob_lo, ob_hi, st_lo, st_hi) = (
+            cfg.object_band.0,
+            cfg.object_band.1,
+            cfg.stairs_band.0,
+            cfg.stairs_band.1,
+        );
+        let labelled = ((c >= OBJECT_BASE) & (h >= ob_lo) & (h <= ob_hi))
+            | ((c == STAIRS) & (h >= st_lo) & (h <= st_hi));
         // n*n < 2^31 is validated, so the clamped i32 arithmetic cannot overflow
         let cell = to_i32(fr, nf).wrapping_mul(n).wrapping_add(to_i32(fc, nf));
         idx[u] = if point { cell as u32 } else { 0 };
-        fwd[u] = if ret { d * a } else { 0.0 };
-        hs[u] = h;
+        let fw = if ret { d * a } else { 0.0 };
+        fwd[u] = fw;
+        near[u] = if ob { fw } else { f32::INFINITY };
         bins[u] = to_i32(cb[u] * ia + f.bin_offset, last_bin) as u32;
         obs[u] = ob as u8;
-        pts[u] = point as u8;
+        sem[u] = (point & labelled & (qrow[u] >= cfg.min_conf)) as u8;
         invalid += (!valid) as u32;
         maxr_n += (valid & maxr) as u32;
         beyond += (valid & !maxr & !inrange) as u32;

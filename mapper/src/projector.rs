@@ -45,8 +45,12 @@ pub(crate) struct FrameFactors {
 
 impl Projector {
     pub fn new(intrinsics: Intrinsics) -> Self {
-        let xu = (0..intrinsics.width).map(|u| intrinsics.ray(u, 0)[0]).collect();
-        let yv = (0..intrinsics.height).map(|v| intrinsics.ray(0, v)[1]).collect();
+        let xu = (0..intrinsics.width)
+            .map(|u| intrinsics.ray(u, 0)[0])
+            .collect();
+        let yv = (0..intrinsics.height)
+            .map(|v| intrinsics.ray(0, v)[1])
+            .collect();
         Self { intrinsics, xu, yv }
     }
 
@@ -67,7 +71,14 @@ impl Projector {
             v.resize(n, 0.0);
         };
         let (w, h) = (self.width(), self.height());
-        for v in [&mut f.row_x, &mut f.row_y, &mut f.row_a, &mut f.row_b, &mut f.row_inv_a, &mut f.row_a2] {
+        for v in [
+            &mut f.row_x,
+            &mut f.row_y,
+            &mut f.row_a,
+            &mut f.row_b,
+            &mut f.row_inv_a,
+            &mut f.row_a2,
+        ] {
             fill(v, h);
         }
         for v in [&mut f.col_x, &mut f.col_y, &mut f.col_xu2, &mut f.col_bin] {
@@ -88,7 +99,11 @@ impl Projector {
         }
         let xu_max = self.xu.iter().fold(0.0f32, |m, x| m.max(x.abs()));
         // tiny margin so the extreme pixel centres stay inside the last bin
-        f.t_max = if a_min.is_finite() { xu_max / a_min * 1.001 + 1e-6 } else { 1.0 };
+        f.t_max = if a_min.is_finite() {
+            xu_max / a_min * 1.001 + 1e-6
+        } else {
+            1.0
+        };
         f.bin_scale = BEARING_BINS as f32 / (2.0 * f.t_max);
         f.bin_offset = f.t_max * f.bin_scale;
         for (u, &xu) in self.xu.iter().enumerate() {

@@ -69,7 +69,10 @@ pub(crate) fn largest_region(
                 let k = cells as f64;
                 best = Some(StairRegion {
                     cells,
-                    centroid_rc: ((sum_r / k + r0 as f64 + 0.5) as f32, (sum_c / k + c0 as f64 + 0.5) as f32),
+                    centroid_rc: (
+                        (sum_r / k + r0 as f64 + 0.5) as f32,
+                        (sum_c / k + c0 as f64 + 0.5) as f32,
+                    ),
                     bbox: cb,
                 });
             }

@@ -60,7 +60,10 @@ pub(crate) struct Growth {
 
 impl Growth {
     pub fn new(window: usize) -> Self {
-        Self { window, hist: VecDeque::with_capacity(window + 1) }
+        Self {
+            window,
+            hist: VecDeque::with_capacity(window + 1),
+        }
     }
 
     pub fn reset(&mut self) {

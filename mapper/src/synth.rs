@@ -69,7 +69,11 @@ impl Scene {
         s.push([1.2, 1.0, 0.0], [1.7, 1.5, 0.9], category::CHAIR);
         for k in 0..5 {
             let x0 = 3.0 + 0.25 * k as f32;
-            s.push([x0, -1.9, 0.0], [4.2, -1.0, 0.18 * (k + 1) as f32], category::STAIRS);
+            s.push(
+                [x0, -1.9, 0.0],
+                [4.2, -1.0, 0.18 * (k + 1) as f32],
+                category::STAIRS,
+            );
         }
         s
     }

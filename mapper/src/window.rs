@@ -43,7 +43,13 @@ pub(crate) fn copy(map: &FloorMap, window: usize, dst: &mut [u8]) {
 
 /// Window offset keeping the agent cell at least `margin` cells inside the window; re-centres
 /// (clamped to the map) only when the agent came closer to an edge than that.
-pub(crate) fn recentre(cur: (usize, usize), agent_rc: (f32, f32), n: usize, window: usize, margin: usize) -> (usize, usize) {
+pub(crate) fn recentre(
+    cur: (usize, usize),
+    agent_rc: (f32, f32),
+    n: usize,
+    window: usize,
+    margin: usize,
+) -> (usize, usize) {
     let axis = |o: usize, a: f32| -> usize {
         let rel = a - o as f32;
         let margin = margin.min(window / 2) as f32;

@@ -48,11 +48,11 @@ impl FrameSource for TestPattern {
             hfov_rad: self.intr.hfov_rad,
             min_depth_m: self.intr.min_depth_m,
             max_depth_m: self.intr.max_depth_m,
-            target_category: self.target,
             ..FrameHeader::default()
         };
         frame.header.episode.step = self.seq as u32;
         frame.header.episode.frame_seq = self.seq;
+        frame.header.episode.target_category = self.target;
         frame.header.pose.z = self.camera_height;
         for v in 0..h {
             for u in 0..w {

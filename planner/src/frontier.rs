@@ -1,1 +1,250 @@
-//! TODO
+//! Frontier candidates scored S = B - alpha * D (MFNP).
+//!
+//! Frontier = explored cells with an unexplored 4-neighbour, minus the inflated obstacles.
+//! 8-connected components smaller than `min_size` are dropped; every component (including the
+//! first one labelled) is a candidate. Its representative point is the component cell nearest
+//! to the component centroid, so it always lies on the frontier (a curved frontier's centroid
+//! may not). B = component size in cells, D = geodesic distance in metres from ONE fast
+//! marching solve from the agent over the inflated-obstacle traversible map (unknown = free).
+
+use crate::fmm::{FastMarcher, SolveOptions, Sources};
+use crate::grid::{check_len, SizeError};
+use crate::inflate::Inflater;
+
+/// Tunables; defaults follow L3MVN where it has a value.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrontierParams {
+    /// A map channel counts as set iff value > threshold (both channels).
+    pub threshold: u8,
+    /// Obstacle inflation for frontier removal and the distance field, in cells.
+    pub obstacle_radius: usize,
+    /// Components with fewer cells are dropped (L3MVN keeps area > 4).
+    pub min_size: usize,
+    /// Score weight in cells per metre: S = B - alpha * D.
+    pub alpha: f32,
+    /// Map cell size in metres.
+    pub cell_size_m: f32,
+    /// Keep at most this many candidates (0 = all).
+    pub max_candidates: usize,
+}
+
+impl Default for FrontierParams {
+    fn default() -> Self {
+        Self {
+            threshold: 0,
+            obstacle_radius: 2,
+            min_size: 5,
+            alpha: 2.0,
+            cell_size_m: crate::CELL_SIZE_M,
+            max_candidates: 0,
+        }
+    }
+}
+
+/// One scored frontier component.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Candidate {
+    /// Representative cell, on the frontier.
+    pub row: usize,
+    pub col: usize,
+    /// B: frontier cells in the component.
+    pub size_cells: usize,
+    /// D: geodesic distance agent -> representative cell, metres.
+    pub distance_m: f32,
+    /// S = B - alpha * D.
+    pub score: f32,
+    /// Component centroid (row, col), for logging only.
+    pub centroid: (f32, f32),
+    /// Label in `FrontierScratch::labels` (1-based).
+    pub label: u32,
+}
+
+/// Everything a decider may want to log about one extraction.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct FrontierResult {
+    /// Sorted by score, best first.
+    pub candidates: Vec<Candidate>,
+    pub frontier_cells: usize,
+    pub components: usize,
+    pub dropped_small: usize,
+    pub dropped_unreachable: usize,
+}
+
+/// Buffers reused across calls (no allocation per call once warmed up).
+#[derive(Debug, Default)]
+pub struct FrontierScratch {
+    pub fmm: FastMarcher,
+    inflater: Inflater,
+    blocked: Vec<u8>,
+    traversible: Vec<u8>,
+    /// 1 on frontier cells.
+    pub frontier: Vec<u8>,
+    /// Component label per cell, 0 = none.
+    pub labels: Vec<u32>,
+    stack: Vec<u32>,
+    members: Vec<u32>,
+}
+
+/// Bad input to `frontier_candidates`.
+#[derive(Debug, Clone, PartialEq)]
+pub enum FrontierError {
+    Size(SizeError),
+    AgentOutsideMap { row: usize, col: usize },
+}
+
+impl std::fmt::Display for FrontierError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            FrontierError::Size(e) => write!(f, "{e}"),
+            FrontierError::AgentOutsideMap { row, col } => {
+                write!(f, "agent cell ({row}, {col}) outside the map")
+            }
+        }
+    }
+}
+
+impl std::error::Error for FrontierError {}
+
+impl From<SizeError> for FrontierError {
+    fn from(e: SizeError) -> Self {
+        FrontierError::Size(e)
+    }
+}
+
+/// Extract, filter and score frontier candidates. `agent` is the agent's (row, col).
+pub fn frontier_candidates(
+    obstacle: &[u8],
+    explored: &[u8],
+    rows: usize,
+    cols: usize,
+    agent: (usize, usize),
+    params: &FrontierParams,
+    s: &mut FrontierScratch,
+) -> Result<FrontierResult, FrontierError> {
+    check_len(rows, cols, &[obstacle.len(), explored.len()])?;
+    if agent.0 >= rows || agent.1 >= cols {
+        return Err(FrontierError::AgentOutsideMap { row: agent.0, col: agent.1 });
+    }
+    let n = rows * cols;
+    let thr = params.threshold;
+    s.blocked.resize(n, 0);
+    s.traversible.resize(n, 0);
+    s.inflater.dilate(obstacle, rows, cols, params.obstacle_radius, thr, &mut s.blocked)?;
+
+    // Frontier: explored, not inflated obstacle, with an unexplored 4-neighbour in the map.
+    s.frontier.clear();
+    s.frontier.resize(n, 0);
+    let mut frontier_cells = 0;
+    for r in 0..rows {
+        for c in 0..cols {
+            let i = r * cols + c;
+            if explored[i] <= thr || s.blocked[i] != 0 {
+                continue;
+            }
+            let unexplored = |j: usize| explored[j] <= thr;
+            let edge = (c > 0 && unexplored(i - 1))
+                || (c + 1 < cols && unexplored(i + 1))
+                || (r > 0 && unexplored(i - cols))
+                || (r + 1 < rows && unexplored(i + cols));
+            if edge {
+                s.frontier[i] = 1;
+                frontier_cells += 1;
+            }
+        }
+    }
+
+    // One distance field from the agent; the agent cell is a source even if inflated.
+    for (t, &b) in s.traversible.iter_mut().zip(&s.blocked) {
+        *t = (b == 0) as u8;
+    }
+    let opts = SolveOptions::default();
+    // Inputs were checked above, so the solve cannot fail; treat a failure as "no distances".
+    let solved = s
+        .fmm
+        .solve(&s.traversible, rows, cols, Sources::Cells(&[agent]), &opts)
+        .is_ok();
+
+    let mut result = FrontierResult { frontier_cells, ..Default::default() };
+    s.labels.clear();
+    s.labels.resize(n, 0);
+    let mut label = 0u32;
+    for start in 0..n {
+        if s.frontier[start] == 0 || s.labels[start] != 0 {
+            continue;
+        }
+        label += 1;
+        collect_component(s, rows, cols, start, label);
+        result.components += 1;
+        let size = s.members.len();
+        if size < params.min_size.max(1) {
+            result.dropped_small += 1;
+            continue;
+        }
+        let (mut sr, mut sc) = (0f64, 0f64);
+        for &m in &s.members {
+            sr += (m as usize / cols) as f64;
+            sc += (m as usize % cols) as f64;
+        }
+        let (cr, cc) = (sr / size as f64, sc / size as f64);
+        // Nearest member to the centroid, preferring reachable members.
+        let mut best: Option<(bool, f64, usize)> = None;
+        for &m in &s.members {
+            let (r, c) = (m as usize / cols, m as usize % cols);
+            let reach = solved && s.fmm.distance(r as isize, c as isize).is_finite();
+            let d2 = (r as f64 - cr).powi(2) + (c as f64 - cc).powi(2);
+            let better = match best {
+                None => true,
+                Some((br, bd, _)) => (reach && !br) || (reach == br && d2 < bd),
+            };
+            if better {
+                best = Some((reach, d2, m as usize));
+            }
+        }
+        let Some((reach, _, rep)) = best else { continue };
+        if !reach {
+            result.dropped_unreachable += 1;
+            continue;
+        }
+        let (r, c) = (rep / cols, rep % cols);
+        let distance_m = s.fmm.distance(r as isize, c as isize) * params.cell_size_m;
+        result.candidates.push(Candidate {
+            row: r,
+            col: c,
+            size_cells: size,
+            distance_m,
+            score: size as f32 - params.alpha * distance_m,
+            centroid: (cr as f32, cc as f32),
+            label,
+        });
+    }
+    result.candidates.sort_by(|a, b| b.score.total_cmp(&a.score));
+    if params.max_candidates > 0 {
+        result.candidates.truncate(params.max_candidates);
+    }
+    Ok(result)
+}
+
+/// Flood-fill one 8-connected frontier component into `s.members`.
+fn collect_component(s: &mut FrontierScratch, rows: usize, cols: usize, start: usize, label: u32) {
+    s.members.clear();
+    s.stack.clear();
+    s.stack.push(start as u32);
+    s.labels[start] = label;
+    while let Some(i) = s.stack.pop() {
+        s.members.push(i);
+        let (r, c) = ((i as usize / cols) as isize, (i as usize % cols) as isize);
+        for dr in -1..=1isize {
+            for dc in -1..=1isize {
+                let (nr, nc) = (r + dr, c + dc);
+                if nr < 0 || nc < 0 || nr >= rows as isize || nc >= cols as isize {
+                    continue;
+                }
+                let j = nr as usize * cols + nc as usize;
+                if s.frontier[j] != 0 && s.labels[j] == 0 {
+                    s.labels[j] = label;
+                    s.stack.push(j as u32);
+                }
+            }
+        }
+    }
+}

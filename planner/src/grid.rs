@@ -82,3 +82,27 @@ impl<T: Copy> Grid<T> {
         self.data.resize(rows * cols, value);
     }
 }
+
+/// A buffer whose length does not match rows * cols.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SizeError {
+    pub expected: usize,
+    pub got: usize,
+}
+
+impl std::fmt::Display for SizeError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "buffer has {} cells, expected {}", self.got, self.expected)
+    }
+}
+
+impl std::error::Error for SizeError {}
+
+/// Check that every buffer has rows * cols cells.
+pub fn check_len(rows: usize, cols: usize, lens: &[usize]) -> Result<(), SizeError> {
+    let expected = rows * cols;
+    match lens.iter().find(|&&l| l != expected) {
+        Some(&got) => Err(SizeError { expected, got }),
+        None => Ok(()),
+    }
+}

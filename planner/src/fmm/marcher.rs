@@ -5,8 +5,9 @@ use super::bucket_queue::BucketQueue;
 use super::stencil::{frozen_value, is_frozen, update, INF};
 use super::{FmmError, Order, SolveOptions, SolveStats, Sources};
 
-/// Two pad cells on each side: the second-order stencil reads two cells away.
-const PAD: usize = 2;
+/// Three pad cells on each side: neighbours (pad included) are updated without a state check
+/// and the second-order stencil reads two cells beyond them.
+const PAD: usize = 3;
 
 /// Fast marching solver (Sethian) for unit speed on a 4-connected grid, dx = 1 cell.
 #[derive(Debug, Default)]
@@ -162,16 +163,15 @@ impl FastMarcher {
         }
     }
 
-    /// Recompute a non-final neighbour and keep the smaller value.
+    /// Recompute a non-final, non-blocked neighbour (sign bit set) and keep the smaller value.
     #[inline(always)]
     fn relax(&mut self, n: usize, second: bool, pushes: &mut usize) {
         let x = self.d[n];
         if x.is_sign_negative() {
-            let old = -x;
             let t = update(&self.d, n, self.pw, second);
-            if t < old {
+            if t < -x {
                 self.d[n] = -t;
-                self.queue.push(t, n as u32, old);
+                self.queue.push(t, n as u32, -x);
                 *pushes += 1;
             }
         }

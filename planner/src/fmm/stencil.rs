@@ -6,7 +6,8 @@
 //! - narrow band / far cell: the tentative distance negated (far = -inf, a source = -0.0);
 //! - obstacle or pad: +inf.
 //!
-//! Pads are two cells wide, so the second-order stencil needs no bounds check.
+//! Pads are three cells wide (see `marcher`), so no stencil read needs a bounds check.
+//! (A fully branch-free variant measured ~1.7x slower here: it always pays for the sqrt.)
 
 pub const INF: f32 = f32::INFINITY;
 
@@ -42,8 +43,8 @@ fn axis_term(d: &[f32], p: usize, s: usize, second: bool) -> Term {
     let (v1, v2) = if a <= b { (a, d[p - 2 * s]) } else { (b, d[p + 2 * s]) };
     let v2 = frozen_value(v2);
     if second && v2 <= v1 && v1 < INF {
-        // v2 <= v1 < inf implies v2 is finite and frozen. (4 v1 - v2) / 3 written as an
-        // offset from v1 so f32 rounding stays unbiased far from the source.
+        // (4 v1 - v2) / 3 written as an offset from v1 so f32 rounding stays unbiased far
+        // from the source.
         Term { alpha: 2.25, centre: v1 + (v1 - v2) * (1.0 / 3.0) }
     } else {
         Term { alpha: 1.0, centre: v1 }
@@ -64,45 +65,43 @@ fn solve(x: Term, y: Term) -> f32 {
     if t1 <= hi.centre {
         return t1;
     }
-    // Shift by lo.centre so the quadratic has small coefficients (no cancellation far away).
-    // A root in [d, inv] exists because f(d) < 0 <= f(inv).
+    // Shifted by lo.centre so the coefficients stay small far from the source. A root in
+    // [d, inv] exists because f(d) < 0 <= f(inv).
     let a = lo.alpha + hi.alpha;
     let b = -2.0 * hi.alpha * d;
     let c = hi.alpha * d * d - 1.0;
     let det = (b * b - 4.0 * a * c).max(0.0);
-    // 1 / (2a) for a in {2, 3.25, 4.5}: a select instead of a division.
-    let inv2a = if a == 2.0 {
-        0.25
-    } else if a == 4.5 {
-        1.0 / 9.0
-    } else {
-        1.0 / 6.5
-    };
-    let u = (-b + det.sqrt()) * inv2a;
+    let u = (det.sqrt() - b) / (2.0 * a);
     lo.centre + u.max(d)
 }
 
-/// Tentative distance of padded cell `p` from its frozen neighbours.
+/// Tentative distance of padded cell `p` from its frozen neighbours (+inf if none).
 #[inline(always)]
 pub fn update(d: &[f32], p: usize, pw: usize, second: bool) -> f32 {
-    let x = axis_term(d, p, 1, second);
-    let y = axis_term(d, p, pw, second);
-    solve(x, y)
+    solve(axis_term(d, p, 1, second), axis_term(d, p, pw, second))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    #[allow(non_snake_case)]
+    fn T1(c: f32) -> Term {
+        Term { alpha: 1.0, centre: c }
+    }
+
     #[test]
     fn diagonal_first_order() {
-        let t = solve(Term { alpha: 1.0, centre: 1.0 }, Term { alpha: 1.0, centre: 1.0 });
+        let t = solve(T1(1.0), T1(1.0));
         assert!((t - (1.0 + std::f32::consts::FRAC_1_SQRT_2)).abs() < 1e-6);
     }
 
     #[test]
     fn non_upwind_axis_ignored() {
-        let t = solve(Term { alpha: 1.0, centre: 0.0 }, Term { alpha: 1.0, centre: 1.2 });
-        assert_eq!(t, 1.0);
+        assert_eq!(solve(T1(0.0), T1(1.2)), 1.0);
+        assert_eq!(solve(T1(3.0), T1(INF)), 4.0);
+        assert_eq!(solve(T1(INF), T1(INF)), INF);
+        let t = solve(Term { alpha: 2.25, centre: 3.0 }, T1(INF));
+        assert!((t - (3.0 + 2.0 / 3.0)).abs() < 1e-6);
     }
 }

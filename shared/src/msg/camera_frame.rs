@@ -27,10 +27,8 @@ pub struct FrameHeader {
     pub min_depth_m: f32,
     pub max_depth_m: f32,
     pub pose: CameraPoseMsg,
-    /// Category id the task asks for (0 = none given; the decider uses its configured target).
-    pub target_category: u8,
-    pub _pad: [u8; 3],
     pub flags: u32,
+    pub _pad: u32,
 }
 
 /// Planes are row-major, `width * height` valid entries from the start of each array; frames

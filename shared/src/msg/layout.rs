@@ -43,12 +43,11 @@ pub fn all_layouts() -> Vec<Layout> {
     vec![
         layout!(Pose3, "mfnp::Pose3.v1", { x: f32, y: f32, z: f32, roll: f32, pitch: f32, yaw: f32 }),
         layout!(CameraPoseMsg, "mfnp::CameraPoseMsg.v1", { x: f32, y: f32, z: f32, yaw: f32, pitch: f32 }),
-        layout!(EpisodeStep, "mfnp::EpisodeStep.v1", { episode_id: u32, step: u32, frame_seq: u64 }),
+        layout!(EpisodeStep, "mfnp::EpisodeStep.v1", { episode_id: u32, step: u32, frame_seq: u64, target_category: u8, _pad: [u8; 7] }),
         layout!(Text64, "mfnp::Text64.v1", { len: u8, bytes: [u8; 63] }),
         layout!(FrameHeader, "mfnp::FrameHeader.v1", {
             seq: u64, stamp_ns: u64, episode: EpisodeStep, width: u32, height: u32, hfov_rad: f32,
-            min_depth_m: f32, max_depth_m: f32, pose: CameraPoseMsg, target_category: u8,
-            _pad: [u8; 3], flags: u32,
+            min_depth_m: f32, max_depth_m: f32, pose: CameraPoseMsg, flags: u32, _pad: u32,
         }),
         layout!(CameraFrame, "mfnp::CameraFrame.v1", {
             header: FrameHeader, rgb: [u8; 921600], depth: [f32; 307200], category: [u8; 307200],
@@ -105,14 +104,14 @@ pub fn service_payloads() -> Vec<(services::PubSubSpec, &'static str)> {
 // docs/contract.md (tests compare the document with `render_markdown`).
 const _: () = {
     use std::mem::{align_of, size_of};
-    assert!(size_of::<FrameHeader>() == 80 && align_of::<FrameHeader>() == 8);
-    assert!(size_of::<CameraFrame>() == 80 + 921_600 + 4 * 307_200 + 2 * 307_200);
-    assert!(size_of::<MapHeader>() == 104 && align_of::<MapHeader>() == 8);
-    assert!(size_of::<LocalMap>() == 104 + MAP_MAX_CHANNELS * LOCAL_MAP_CELLS * LOCAL_MAP_CELLS);
-    assert!(size_of::<FullMap>() == 104 + MAP_MAX_CHANNELS * FULL_MAP_CELLS * FULL_MAP_CELLS);
-    assert!(size_of::<NavCmd>() == 64 && size_of::<NavGoal>() == 72);
-    assert!(size_of::<RobotState>() == 120 && size_of::<PolicyEvent>() == 136);
-    assert!(size_of::<MapSummary>() == 192);
+    assert!(size_of::<FrameHeader>() == 88 && align_of::<FrameHeader>() == 8);
+    assert!(size_of::<CameraFrame>() == 88 + 921_600 + 4 * 307_200 + 2 * 307_200);
+    assert!(size_of::<MapHeader>() == 112 && align_of::<MapHeader>() == 8);
+    assert!(size_of::<LocalMap>() == 112 + MAP_MAX_CHANNELS * LOCAL_MAP_CELLS * LOCAL_MAP_CELLS);
+    assert!(size_of::<FullMap>() == 112 + MAP_MAX_CHANNELS * FULL_MAP_CELLS * FULL_MAP_CELLS);
+    assert!(size_of::<NavCmd>() == 72 && size_of::<NavGoal>() == 80);
+    assert!(size_of::<RobotState>() == 120 && size_of::<PolicyEvent>() == 144);
+    assert!(size_of::<MapSummary>() == 200);
 };
 
 /// The contract document: services, then every type with its fields.

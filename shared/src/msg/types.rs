@@ -55,6 +55,9 @@ pub struct EpisodeStep {
     pub step: u32,
     /// Sequence number of the camera frame this message derives from.
     pub frame_seq: u64,
+    /// Category id the task asks for (0 = none given; the decider uses `task.target`).
+    pub target_category: u8,
+    pub _pad: [u8; 7],
 }
 
 /// A fixed-capacity UTF-8 text field (zero padded).

@@ -132,7 +132,7 @@ pub fn layout_floor(plan: &Plan, k: usize, rng: &mut Rng) -> Option<FloorLayout>
     }
     // Rasterise: footprint walls, interiors free, stair cells, divider, doors.
     let mut cells = vec![C_WALL; (nx * ny) as usize];
-    let mut fill = |r: &IRect, code: u8, cells: &mut Vec<u8>| {
+    let fill = |r: &IRect, code: u8, cells: &mut Vec<u8>| {
         for y in r.y0.max(0)..r.y1.min(ny) {
             for x in r.x0.max(0)..r.x1.min(nx) {
                 cells[(y * nx + x) as usize] = code;

@@ -35,10 +35,10 @@ const fn s(category: u8, p: f32, max_count: i32, place: Place) -> Spec {
     Spec { category, p, max_count, place }
 }
 
-fn specs(kind: RoomKind) -> &'static [Spec] {
+fn specs(kind: RoomKind) -> Vec<Spec> {
     use Place::*;
     match kind {
-        RoomKind::Bedroom => &[
+        RoomKind::Bedroom => vec![
             s(cat::BED, 1.0, 1, Wall),
             s(cat::CABINET, 0.6, 1, Wall),
             s(cat::TV_MONITOR, 0.25, 1, TvStand),
@@ -48,7 +48,7 @@ fn specs(kind: RoomKind) -> &'static [Spec] {
             s(cat::BOOKSHELF, 0.25, 1, Wall),
             s(cat::PICTURE, 0.5, 2, Picture),
         ],
-        RoomKind::Bathroom => &[
+        RoomKind::Bathroom => vec![
             s(cat::TOILET, 1.0, 1, Wall),
             s(cat::SINK, 1.0, 1, Wall),
             s(cat::BATHTUB, 0.5, 1, Wall),
@@ -57,7 +57,7 @@ fn specs(kind: RoomKind) -> &'static [Spec] {
             s(cat::PLANT, 0.1, 1, Wall),
             s(cat::PICTURE, 0.2, 1, Picture),
         ],
-        RoomKind::Kitchen => &[
+        RoomKind::Kitchen => vec![
             s(cat::COUNTER, 1.0, 1, Wall),
             s(cat::REFRIGERATOR, 1.0, 1, Wall),
             s(cat::OVEN, 1.0, 1, Wall),
@@ -67,7 +67,7 @@ fn specs(kind: RoomKind) -> &'static [Spec] {
             s(cat::PLANT, 0.25, 1, Wall),
             s(cat::CHAIR, 0.2, 1, Wall),
         ],
-        RoomKind::LivingRoom => &[
+        RoomKind::LivingRoom => vec![
             s(cat::SOFA, 1.0, 1, Wall),
             s(cat::TV_MONITOR, 0.9, 1, TvStand),
             s(cat::TABLE, 0.5, 1, Center),
@@ -77,14 +77,14 @@ fn specs(kind: RoomKind) -> &'static [Spec] {
             s(cat::CABINET, 0.3, 1, Wall),
             s(cat::PICTURE, 0.6, 2, Picture),
         ],
-        RoomKind::DiningRoom => &[
+        RoomKind::DiningRoom => vec![
             s(cat::TABLE, 1.0, 1, TableSet),
             s(cat::CABINET, 0.5, 1, Wall),
             s(cat::PLANT, 0.3, 1, Wall),
             s(cat::TV_MONITOR, 0.1, 1, TvStand),
             s(cat::PICTURE, 0.4, 2, Picture),
         ],
-        RoomKind::Office => &[
+        RoomKind::Office => vec![
             s(cat::DESK, 1.0, 1, DeskSet),
             s(cat::BOOKSHELF, 0.7, 2, Wall),
             s(cat::CABINET, 0.4, 1, Wall),
@@ -93,13 +93,13 @@ fn specs(kind: RoomKind) -> &'static [Spec] {
             s(cat::CHAIR, 0.3, 1, Wall),
             s(cat::PICTURE, 0.3, 1, Picture),
         ],
-        RoomKind::Hallway => &[
+        RoomKind::Hallway => vec![
             s(cat::PLANT, 0.25, 1, Wall),
             s(cat::CABINET, 0.2, 1, Wall),
             s(cat::CHAIR, 0.1, 1, Wall),
             s(cat::PICTURE, 0.3, 2, Picture),
         ],
-        RoomKind::Stairwell => &[],
+        RoomKind::Stairwell => vec![],
     }
 }
 
@@ -208,7 +208,7 @@ pub fn furnish(
             let instance = out.len() as u16 + 1;
             out.push(Object { instance, category, floor, room: ri, rect, z0, z1 });
         };
-        for spec in specs(room.kind) {
+        for spec in &specs(room.kind) {
             for n in 0..spec.max_count {
                 if !rng.chance(if n == 0 { spec.p } else { spec.p * 0.5 }) {
                     break;

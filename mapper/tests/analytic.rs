@@ -1,0 +1,388 @@
+//! Analytic scenes: the expected cells follow from geometry.
+
+use mfnp_mapper::channels::{EXPLORED, FIRST_OBJECT, OBSTACLE, PAST_POSITIONS};
+use mfnp_mapper::synth::Scene;
+use mfnp_mapper::{MapError, MapParams, Mapper};
+use mfnp_shared::camera::Intrinsics;
+use mfnp_shared::category::{self, CHAIR, STAIRS, TABLE};
+use mfnp_shared::pose::CameraPose;
+
+fn pose(x: f32, y: f32, z: f32, yaw_deg: f32, pitch_deg: f32) -> CameraPose {
+    CameraPose {
+        x,
+        y,
+        z,
+        yaw: yaw_deg.to_radians(),
+        pitch: pitch_deg.to_radians(),
+    }
+}
+
+fn level() -> CameraPose {
+    pose(0.0, 0.0, 0.88, 0.0, 0.0)
+}
+
+/// Cells (row, col) of a plane with a value of at least `min`.
+fn cells(m: &Mapper, ch: usize, min: u8) -> Vec<(usize, usize)> {
+    let f = m.floor(m.current_floor().unwrap()).unwrap();
+    let n = f.cells();
+    f.plane(ch)
+        .iter()
+        .enumerate()
+        .filter(|(_, &v)| v >= min)
+        .map(|(i, _)| (i / n, i % n))
+        .collect()
+}
+
+fn col_of(m: &Mapper, x: f32) -> f32 {
+    (x - m.origin().unwrap().0) / m.params().resolution_m
+}
+
+fn object_channel(m: &Mapper, id: u8) -> usize {
+    m.channels()
+        .iter()
+        .find(|c| c.category == id)
+        .unwrap()
+        .index
+}
+
+#[test]
+fn wall_lands_in_the_right_cells_at_any_pitch() {
+    let k = Intrinsics::default();
+    let mut scene = Scene::default();
+    scene
+        .floor(0.0)
+        .push([3.0, -6.0, 0.0], [3.1, 6.0, 2.5], category::WALL);
+    for pitch in [0.0, -30.0, 30.0] {
+        let mut m = Mapper::new(MapParams::default()).unwrap();
+        let p = pose(0.0, 0.0, 0.88, 0.0, pitch);
+        m.update(&scene.render(&k, &p).frame(), &p).unwrap();
+        let obst = cells(&m, OBSTACLE, 1);
+        assert!(
+            obst.len() > 50,
+            "pitch {pitch}: only {} obstacle cells",
+            obst.len()
+        );
+        let wall_col = col_of(&m, 3.0);
+        for &(_, c) in &obst {
+            assert!(
+                (c as f32 - wall_col).abs() <= 1.0,
+                "pitch {pitch}: obstacle at col {c}, wall at {wall_col}"
+            );
+        }
+        // explored in front of the wall, not behind it
+        let (r0, c_front) = m.world_to_cell(1.5, 0.0).unwrap();
+        let (_, c_behind) = m.world_to_cell(3.6, 0.0).unwrap();
+        let f = m.floor(0).unwrap();
+        let n = f.cells();
+        assert_eq!(f.plane(EXPLORED)[r0 * n + c_front], 255, "pitch {pitch}");
+        assert_eq!(f.plane(EXPLORED)[r0 * n + c_behind], 0, "pitch {pitch}");
+        // the wall's own cell is explored (it was seen)
+        let (_, cw) = m.world_to_cell(3.02, 0.0).unwrap();
+        assert_eq!(f.plane(EXPLORED)[r0 * n + cw], 255, "pitch {pitch}");
+    }
+}
+
+#[test]
+fn object_lands_in_its_channel() {
+    let k = Intrinsics::default();
+    let mut scene = Scene::default();
+    scene
+        .floor(0.0)
+        .push([2.0, 0.5, 0.0], [2.5, 1.0, 0.9], CHAIR);
+    let mut m = Mapper::new(MapParams::default()).unwrap();
+    let p = level();
+    let s = m.update(&scene.render(&k, &p).frame(), &p).unwrap().clone();
+    let ch = object_channel(&m, CHAIR);
+    let hits = cells(&m, ch, 1);
+    assert!(!hits.is_empty());
+    let (r_lo, c_lo) = m.world_to_cell(2.0, 0.5).unwrap();
+    let (r_hi, c_hi) = m.world_to_cell(2.5, 1.0).unwrap();
+    for &(r, c) in &hits {
+        assert!(
+            r + 1 >= r_lo && r <= r_hi + 1 && c + 1 >= c_lo && c <= c_hi + 1,
+            "chair cell {r},{c}"
+        );
+    }
+    let chair = s.categories.iter().find(|c| c.category == CHAIR).unwrap();
+    assert!(chair.cells > 0);
+    assert!(s.seen().all(|c| c.category == CHAIR));
+    assert!(cells(&m, object_channel(&m, TABLE), 1).is_empty());
+    // low-confidence pixels add no evidence
+    let mut f = scene.render(&k, &p);
+    f.confidence.fill(100);
+    let mut m2 = Mapper::new(MapParams::default()).unwrap();
+    m2.update(&f.frame(), &p).unwrap();
+    assert!(cells(&m2, ch, 1).is_empty());
+    assert!(!cells(&m2, OBSTACLE, 1).is_empty());
+}
+
+#[test]
+fn pitched_floor_is_explored_not_obstacle_and_ceiling_is_not_obstacle() {
+    let k = Intrinsics::default();
+    let mut scene = Scene::default();
+    scene.floor(0.0).ceiling(2.6);
+    for pitch in [-30.0, 30.0, 0.0] {
+        let mut m = Mapper::new(MapParams::default()).unwrap();
+        let p = pose(0.0, 0.0, 0.88, 45.0, pitch);
+        let s = m.update(&scene.render(&k, &p).frame(), &p).unwrap().clone();
+        assert!(
+            cells(&m, OBSTACLE, 1).is_empty(),
+            "pitch {pitch}: floor/ceiling became obstacle"
+        );
+        if pitch <= 0.0 {
+            assert!(
+                s.explored_area_m2 > 2.0,
+                "pitch {pitch}: explored {}",
+                s.explored_area_m2
+            );
+            // a floor point 2 m ahead along the heading is explored
+            let (r, c) = m.world_to_cell(2.0 * std::f32::consts::FRAC_1_SQRT_2, 2.0 * std::f32::consts::FRAC_1_SQRT_2).unwrap();
+            let f = m.floor(0).unwrap();
+            assert_eq!(f.plane(EXPLORED)[r * f.cells() + c], 255, "pitch {pitch}");
+        }
+    }
+}
+
+#[test]
+fn stairs_are_mapped_as_stairs_not_obstacles() {
+    let k = Intrinsics::default();
+    let mut scene = Scene::default();
+    scene.floor(0.0);
+    for s in 0..8 {
+        let x0 = 2.0 + 0.25 * s as f32;
+        scene.push([x0, -0.5, 0.0], [4.5, 0.5, 0.17 * (s + 1) as f32], STAIRS);
+    }
+    let mut m = Mapper::new(MapParams::default()).unwrap();
+    let p = level();
+    let s = m.update(&scene.render(&k, &p).frame(), &p).unwrap().clone();
+    assert!(cells(&m, OBSTACLE, 1).is_empty());
+    let stairs_ch = m.num_channels() - 1;
+    assert!(!cells(&m, stairs_ch, 1).is_empty());
+    let loc = s.stairs.expect("stair region");
+    assert!(loc.cells > 10 && s.stairs_cells >= loc.cells);
+    assert!(
+        (2.0..4.6).contains(&loc.centroid_x_m) && loc.centroid_y_m.abs() < 0.6,
+        "{loc:?}"
+    );
+}
+
+#[test]
+fn bad_depth_and_pose_are_ignored() {
+    let k = Intrinsics::default();
+    let mut scene = Scene::default();
+    scene
+        .floor(0.0)
+        .push([3.0, -6.0, 0.0], [3.1, 6.0, 2.5], category::WALL);
+    let p = level();
+    let mut f = scene.render(&k, &p);
+    let n = f.depth_m.len();
+    for (i, d) in f.depth_m.iter_mut().enumerate() {
+        match i % 4 {
+            0 => *d = f32::NAN,
+            1 => *d = f32::INFINITY,
+            2 => *d = -1.0,
+            _ => {}
+        }
+    }
+    let mut m = Mapper::new(MapParams::default()).unwrap();
+    let s = m.update(&f.frame(), &p).unwrap().clone();
+    assert_eq!(s.pixels.invalid as usize, 3 * n / 4);
+    let wall_col = col_of(&m, 3.0);
+    assert!(cells(&m, OBSTACLE, 1)
+        .iter()
+        .all(|&(_, c)| (c as f32 - wall_col).abs() <= 1.0));
+
+    // an all-NaN frame changes nothing but the agent marks
+    let before = m.floor(0).unwrap().plane(OBSTACLE).to_vec();
+    let explored = m.summary().explored_cells;
+    f.depth_m.fill(f32::NAN);
+    m.update(&f.frame(), &p).unwrap();
+    assert_eq!(m.floor(0).unwrap().plane(OBSTACLE), &before[..]);
+    assert_eq!(m.summary().explored_cells, explored);
+
+    // NaN pose: error, counted, map untouched
+    let bad = CameraPose { x: f32::NAN, ..p };
+    assert_eq!(
+        m.update(&f.frame(), &bad).unwrap_err(),
+        MapError::NonFinitePose
+    );
+    assert_eq!(m.rejected_poses(), 1);
+
+    // wrong frame size: error
+    let short = mfnp_mapper::Frame {
+        depth_m: &f.depth_m[1..],
+        ..f.frame()
+    };
+    assert!(matches!(
+        m.update(&short, &p),
+        Err(MapError::FrameSize { .. })
+    ));
+}
+
+#[test]
+fn max_range_marks_nothing_by_default() {
+    let k = Intrinsics::default();
+    let f = Scene::default().render(&k, &level());
+    assert!(f.depth_m.iter().all(|&d| d == k.max_depth_m));
+    let mut m = Mapper::new(MapParams::default()).unwrap();
+    let s = m.update(&f.frame(), &level()).unwrap().clone();
+    assert_eq!(s.pixels.max_range as usize, k.pixels());
+    assert!(cells(&m, OBSTACLE, 1).is_empty());
+    assert_eq!(s.explored_cells, 25, "only the agent block");
+    let mut m = Mapper::new(MapParams {
+        max_range_carves: true,
+        ..MapParams::default()
+    })
+    .unwrap();
+    let s = m.update(&f.frame(), &level()).unwrap().clone();
+    assert!(s.explored_cells > 25);
+    assert!(cells(&m, OBSTACLE, 1).is_empty());
+}
+
+#[test]
+fn floor_switch_keeps_maps_and_switching_back_restores() {
+    let k = Intrinsics::default();
+    let mut ground = Scene::default();
+    ground
+        .floor(0.0)
+        .push([3.0, -6.0, 0.0], [3.1, 6.0, 2.5], category::WALL)
+        .push([1.5, 1.0, 0.0], [2.0, 1.5, 0.8], TABLE);
+    let mut upper = Scene::default();
+    upper
+        .floor(3.0)
+        .push([-3.1, -6.0, 3.0], [-3.0, 6.0, 5.5], category::WALL);
+    let mut m = Mapper::new(MapParams::default()).unwrap();
+    for yaw in [0.0, 20.0, -20.0] {
+        let p = pose(0.0, 0.0, 0.88, yaw, 0.0);
+        m.update(&ground.render(&k, &p).frame(), &p).unwrap();
+    }
+    assert_eq!(m.current_floor(), Some(0));
+    // climb: blind frames on the stairs, then the upper floor
+    let blind = {
+        let mut f = ground.render(&k, &level());
+        f.depth_m.fill(f32::NAN);
+        f
+    };
+    let mut switched_at = None;
+    for (i, z) in [1.2f32, 1.8, 2.4, 3.0, 3.6, 3.88, 3.88].iter().enumerate() {
+        let p = pose(1.0, 0.0, *z, 180.0, 0.0);
+        let s = m.update(&blind.frame(), &p).unwrap();
+        if s.floor_changed && switched_at.is_none() {
+            switched_at = Some(i);
+        }
+    }
+    assert_eq!(m.current_floor(), Some(1));
+    assert!(
+        switched_at.unwrap() >= 3,
+        "hysteresis: switched at update {switched_at:?}"
+    );
+    let snapshot = m.floor(0).unwrap().data().to_vec();
+    for yaw in [180.0, 160.0, 200.0] {
+        let p = pose(1.0, 0.0, 3.88, yaw, 0.0);
+        m.update(&upper.render(&k, &p).frame(), &p).unwrap();
+    }
+    assert_eq!(m.summary().floor_count, 2);
+    assert!(
+        (m.floor(1).unwrap().height_m() - 3.0).abs() < 0.05,
+        "{}",
+        m.floor(1).unwrap().height_m()
+    );
+    assert!(
+        m.floor(0).unwrap().data() == &snapshot[..],
+        "floor 0 changed while on floor 1"
+    );
+    let f1 = m.floor(1).unwrap();
+    assert!(f1.plane(OBSTACLE).iter().any(|&v| v > 0));
+    // the upper wall is at x = -3.0
+    let wall_col = col_of(&m, -3.0);
+    assert!(cells(&m, OBSTACLE, 1)
+        .iter()
+        .all(|&(_, c)| (c as f32 - wall_col).abs() <= 1.0));
+    // back down: the ground floor is found again (not a third floor) and its map is intact
+    for z in [2.4f32, 1.8, 1.2, 0.88, 0.88, 0.88] {
+        m.update(&blind.frame(), &pose(1.0, 0.0, z, 0.0, 0.0))
+            .unwrap();
+    }
+    assert_eq!(m.current_floor(), Some(0));
+    assert_eq!(m.summary().floor_count, 2);
+    let f0 = m.floor(0).unwrap();
+    let nn = f0.cells() * f0.cells();
+    for ch in 0..f0.channels() {
+        if ch == 2 || ch == PAST_POSITIONS {
+            continue; // agent marks
+        }
+        assert!(
+            f0.plane(ch) == &snapshot[ch * nn..(ch + 1) * nn],
+            "channel {ch} changed"
+        );
+    }
+}
+
+#[test]
+fn window_copy_matches_the_full_map_and_recentres() {
+    let k = Intrinsics::default();
+    let scene = Scene::bench_room();
+    let mut m = Mapper::new(MapParams::default()).unwrap();
+    let mut buf = vec![0u8; m.window_len()];
+    assert_eq!(m.copy_window(&mut buf).unwrap_err(), MapError::NotStarted);
+    let p = level();
+    m.update(&scene.render(&k, &p).frame(), &p).unwrap();
+    assert!(matches!(
+        m.copy_window(&mut buf[1..]),
+        Err(MapError::BufferSize { .. })
+    ));
+    let h = m.copy_window(&mut buf).unwrap();
+    assert_eq!(
+        (h.rows, h.cols, h.channels as usize),
+        (480, 480, m.num_channels())
+    );
+    let f = m.floor(0).unwrap();
+    let (n, w) = (f.cells(), 480usize);
+    for ch in [OBSTACLE, EXPLORED, FIRST_OBJECT] {
+        for r in [0, 123, 479] {
+            let src = &f.plane(ch)[(h.full_row0 as usize + r) * n + h.full_col0 as usize..][..w];
+            assert_eq!(&buf[(ch * w + r) * w..][..w], src);
+        }
+    }
+    // window origin and agent position agree with the world
+    assert!((h.origin_x_m + h.agent_col * h.resolution_m - p.x).abs() < 1e-3);
+    assert!((h.origin_y_m + h.agent_row * h.resolution_m - p.y).abs() < 1e-3);
+    // walk 10 m east: the window follows, clamped to the map
+    let far = pose(10.0, 0.0, 0.88, 0.0, 0.0);
+    m.update(&scene.render(&k, &far).frame(), &far).unwrap();
+    let h2 = m.window_header().unwrap();
+    assert!(h2.full_col0 > h.full_col0);
+    assert!(
+        h2.agent_col >= 120.0 && h2.agent_col <= 360.0,
+        "{}",
+        h2.agent_col
+    );
+    let edge = pose(23.9, 0.0, 0.88, 0.0, 0.0);
+    m.update(&scene.render(&k, &edge).frame(), &edge).unwrap();
+    assert_eq!(m.window_header().unwrap().full_col0, 480);
+}
+
+#[test]
+fn explored_growth_is_proportional() {
+    let k = Intrinsics::default();
+    let mut scene = Scene::default();
+    scene.floor(0.0);
+    let mut m = Mapper::new(MapParams {
+        growth_window: 2,
+        ..MapParams::default()
+    })
+    .unwrap();
+    let mut areas = Vec::new();
+    for yaw in [0.0, 90.0, 180.0, 270.0] {
+        let p = pose(0.0, 0.0, 0.88, yaw, -30.0);
+        let s = m.update(&scene.render(&k, &p).frame(), &p).unwrap();
+        areas.push(s.explored_cells as f32);
+        if areas.len() >= 3 {
+            let base = areas[areas.len() - 3];
+            let g = s.explored_growth.unwrap();
+            assert!((g - (s.explored_cells as f32 - base) / base).abs() < 1e-5);
+            assert_eq!(s.growth_span, 2);
+        }
+    }
+    assert!(areas.windows(2).all(|w| w[1] > w[0]));
+}
