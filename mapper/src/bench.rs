@@ -139,6 +139,7 @@ pub fn load_semexp_dump(json_path: &Path) -> Result<BenchFrame, String> {
 pub struct Timing {
     pub median_ms: f64,
     pub p99_ms: f64,
+    pub min_ms: f64,
 }
 
 fn timing(mut xs: Vec<f64>) -> Timing {
@@ -147,6 +148,7 @@ fn timing(mut xs: Vec<f64>) -> Timing {
     Timing {
         median_ms: at(0.5),
         p99_ms: at(0.99),
+        min_ms: xs[0],
     }
 }
 
@@ -229,7 +231,7 @@ pub fn bench_cli(args: &[String]) -> Result<String, String> {
     let k = Intrinsics::default();
     let scene = Scene::bench_room();
     let mut out = String::from(
-        "scene            stage         median_ms  p99_ms   (thread CPU time per frame)\n",
+        "scene            stage         median_ms  p99_ms  min_ms   (thread CPU time per frame)\n",
     );
     for (name, pitch) in [
         ("room level", 0.0f32),
@@ -254,8 +256,8 @@ pub fn bench_cli(args: &[String]) -> Result<String, String> {
         let t = time_frame(&f, &params, repeat, warmup)?;
         for (stage, x) in ["update", "window copy", "update+copy"].iter().zip(t) {
             out += &format!(
-                "{name:<16} {stage:<13} {:>9.3} {:>7.3}\n",
-                x.median_ms, x.p99_ms
+                "{name:<16} {stage:<13} {:>9.3} {:>7.3} {:>7.3}\n",
+                x.median_ms, x.p99_ms, x.min_ms
             );
         }
     }

@@ -184,3 +184,35 @@ impl FloorTracker {
         self.recent.clear();
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn floors(heights: &[f32]) -> Vec<FloorMap> {
+        heights
+            .iter()
+            .enumerate()
+            .map(|(i, &h)| FloorMap::new(i, h, 4, 5, 2))
+            .collect()
+    }
+
+    #[test]
+    fn switches_only_after_confirmation_and_matches_known_floors() {
+        let fl = floors(&[0.0, 3.0]);
+        let mut t = FloorTracker::new(1.5, 1.0, 3);
+        assert_eq!(t.observe(1.4, &fl, 0), FloorDecision::Stay);
+        assert_eq!(t.observe(1.6, &fl, 0), FloorDecision::Stay);
+        assert_eq!(
+            t.observe(1.2, &fl, 0),
+            FloorDecision::Stay,
+            "back within the band resets"
+        );
+        assert_eq!(t.observe(2.5, &fl, 0), FloorDecision::Stay);
+        assert_eq!(t.observe(2.8, &fl, 0), FloorDecision::Stay);
+        assert_eq!(t.observe(2.9, &fl, 0), FloorDecision::Switch(1));
+        let mut t = FloorTracker::new(1.5, 1.0, 2);
+        t.observe(-1.7, &fl, 0);
+        assert_eq!(t.observe(-1.8, &fl, 0), FloorDecision::New);
+    }
+}

@@ -12,12 +12,14 @@
 //! `y in [oy + row*res, ...)` — columns grow east, rows grow north — with `(ox, oy)`
 //! = [`Mapper::origin`]. Height bands are measured from the current floor's height.
 
+mod agent;
 pub mod bench;
 mod carve;
 pub mod channels;
 pub mod floor;
 pub mod mapper;
 pub mod params;
+mod pixel;
 mod project;
 mod projector;
 pub mod stairs;

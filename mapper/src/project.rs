@@ -1,9 +1,11 @@
 //! The per-pixel pass: depth -> world cell -> saturating evidence counts, plus the per-bearing
-//! ranges that the explored carving needs. One pass over the frame, no allocation.
+//! ranges that the explored carving needs. One pass over the frame; no allocation once the
+//! scratch buffers have their frame width.
 
 use crate::channels::CategoryLut;
+use crate::pixel::{first_phase, to_i32};
 use crate::projector::{FrameFactors, BEARING_BINS};
-use mfnp_shared::category::{OBJECT_BASE, STAIRS};
+use mfnp_shared::category::STAIRS;
 
 /// Pixel outcome counts of one frame.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -109,20 +111,21 @@ pub(crate) struct PassOutput<'a> {
 
 /// Per-row scratch of the vectorisable first phase, plus the column accumulators of the bins.
 pub(crate) struct RowScratch {
-    idx: Vec<u32>,
-    fwd: Vec<f32>,
-    near: Vec<f32>,
-    bin: Vec<u32>,
+    pub(crate) idx: Vec<u32>,
+    pub(crate) fwd: Vec<f32>,
+    pub(crate) near: Vec<f32>,
     /// Obstacle point in the map (0/1).
-    obstacle: Vec<u8>,
+    pub(crate) obstacle: Vec<u8>,
     /// Candidate for a semantic plane: in the map, confident, object or stair id in its band.
-    semantic: Vec<u8>,
+    pub(crate) semantic: Vec<u8>,
     /// Rows whose bin index per column is (nearly) identical are reduced column-wise
     /// (vectorised) and scattered into the bins once: for a level camera once per frame.
-    block_bin: Vec<u32>,
-    block_far: Vec<f32>,
-    block_near: Vec<f32>,
-    block_open: bool,
+    /// The bins depend on the row only through `1/a`, so a block is keyed by it.
+    pub(crate) block_ia: f32,
+    pub(crate) block_bin: Vec<u32>,
+    pub(crate) block_far: Vec<f32>,
+    pub(crate) block_near: Vec<f32>,
+    pub(crate) block_open: bool,
 }
 
 impl RowScratch {
@@ -131,18 +134,18 @@ impl RowScratch {
             idx: Vec::new(),
             fwd: Vec::new(),
             near: Vec::new(),
-            bin: Vec::new(),
             obstacle: Vec::new(),
             semantic: Vec::new(),
             block_bin: Vec::new(),
             block_far: Vec::new(),
             block_near: Vec::new(),
+            block_ia: 0.0,
             block_open: false,
         }
     }
 
     fn resize(&mut self, w: usize) {
-        for v in [&mut self.idx, &mut self.bin, &mut self.block_bin] {
+        for v in [&mut self.idx, &mut self.block_bin] {
             v.resize(w, 0);
         }
         for v in [
@@ -159,8 +162,9 @@ impl RowScratch {
     }
 }
 
-/// Two phases per row: a branch-free pass the compiler vectorises (cell index, height, flags,
-/// bearing bin per pixel), then short scatter loops into the planes and bins.
+/// Two phases per row: a branch-free pass the compiler vectorises (cell index, forward distance,
+/// flags per pixel), then short scatter loops into the planes and bins. The stages are kept out
+/// of line (`inline(never)`) so that profiles attribute time per stage; it costs nothing here.
 pub(crate) fn project(
     cfg: &PassConfig,
     depth: &[f32],
@@ -183,7 +187,7 @@ pub(crate) fn project(
         scatter_obstacles(row, out.obstacle);
         scatter_semantic(cfg, crow, row, out);
         if f.row_inv_a[v] > 0.0 {
-            accumulate_bins(row, out.bins);
+            accumulate_bins(f, v, row, out.bins);
         }
     }
     flush_bins(row, out.bins);
@@ -266,14 +270,21 @@ fn add_semantic(cfg: &PassConfig, out: &mut PassOutput, key: usize, acc: u32) {
     }
 }
 
-/// Adds a row to the open block of identical bin rows, flushing the block if the bins differ.
+/// Adds a row to the open block of rows with (nearly) the same bins, flushing the block first if
+/// this row's bins would differ by more than `BIN_TOLERANCE` at some column.
 #[inline(never)]
-fn accumulate_bins(row: &mut RowScratch, bins: &mut BearingBins) {
-    if row.block_open && !bins_close(&row.bin, &row.block_bin) {
+fn accumulate_bins(f: &FrameFactors, v: usize, row: &mut RowScratch, bins: &mut BearingBins) {
+    let ia = f.row_inv_a[v];
+    // bin = floor(col_bin * ia + offset): rows differ by <= |d ia| * max|col_bin| + 1 bins
+    if row.block_open && (ia - row.block_ia).abs() * f.col_bin_max > (BIN_TOLERANCE - 1) as f32 {
         flush_bins(row, bins);
     }
     if !row.block_open {
-        std::mem::swap(&mut row.bin, &mut row.block_bin);
+        let last = (BEARING_BINS - 1) as f32;
+        for (b, &cb) in row.block_bin.iter_mut().zip(&f.col_bin) {
+            *b = to_i32(cb * ia + f.bin_offset, last) as u32;
+        }
+        row.block_ia = ia;
         row.block_far.copy_from_slice(&row.fwd);
         row.block_near.copy_from_slice(&row.near);
         row.block_open = true;
@@ -290,13 +301,6 @@ fn accumulate_bins(row: &mut RowScratch, bins: &mut BearingBins) {
 /// Rows whose bins differ by at most this many at every column share a block (the block uses
 /// its first row's bins): at most ~0.006 rad of bearing, under 3 cm at 5 m.
 const BIN_TOLERANCE: i32 = 2;
-
-fn bins_close(a: &[u32], b: &[u32]) -> bool {
-    a.iter()
-        .zip(b)
-        .fold(0i32, |m, (&x, &y)| m.max((x as i32 - y as i32).abs()))
-        <= BIN_TOLERANCE
-}
 
 fn flush_bins(row: &mut RowScratch, bins: &mut BearingBins) {
     if !row.block_open {
@@ -315,138 +319,4 @@ fn flush_bins(row: &mut RowScratch, bins: &mut BearingBins) {
         let near = &mut bins.near_obstacle[b];
         *near = if nr < *near { nr } else { *near };
     }
-}
-
-/// Branch-free per-pixel geometry of one row; returns the mapped point count. On x86-64 the
-/// body is also compiled for AVX2+FMA and picked at run time (the baseline SSE2 build spills
-/// registers); aarch64 NEON is baseline.
-fn first_phase(
-    cfg: &PassConfig,
-    v: usize,
-    drow: &[f32],
-    crow: &[u8],
-    qrow: &[u8],
-    row: &mut RowScratch,
-    k: &mut PixelCounts,
-) -> u32 {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if has_avx2() {
-            // SAFETY: the CPU supports AVX2 and FMA (checked above).
-            return unsafe { first_phase_avx2(cfg, v, drow, crow, qrow, row, k) };
-        }
-    }
-    first_phase_generic(cfg, v, drow, crow, qrow, row, k)
-}
-
-#[cfg(target_arch = "x86_64")]
-fn has_avx2() -> bool {
-    use std::sync::OnceLock;
-    static HAS: OnceLock<bool> = OnceLock::new();
-    *HAS.get_or_init(|| is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma"))
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-fn first_phase_avx2(
-    cfg: &PassConfig,
-    v: usize,
-    drow: &[f32],
-    crow: &[u8],
-    qrow: &[u8],
-    row: &mut RowScratch,
-    k: &mut PixelCounts,
-) -> u32 {
-    first_phase_generic(cfg, v, drow, crow, qrow, row, k)
-}
-
-#[inline(always)]
-fn first_phase_generic(
-    cfg: &PassConfig,
-    v: usize,
-    drow: &[f32],
-    crow: &[u8],
-    qrow: &[u8],
-    row: &mut RowScratch,
-    k: &mut PixelCounts,
-) -> u32 {
-    let f = cfg.f;
-    let (rx, ry, a, b) = (f.row_x[v], f.row_y[v], f.row_a[v], f.row_b[v]);
-    let (ia, a2) = (f.row_inv_a[v], f.row_a2[v]);
-    let nf = cfg.n as f32;
-    let n = cfg.n as i32;
-    let last_bin = (BEARING_BINS - 1) as f32;
-    let w = drow.len();
-    let (mut invalid, mut maxr_n, mut beyond, mut outside, mut mapped) =
-        (0u32, 0u32, 0u32, 0u32, 0u32);
-    let (idx, fwd, near) = (&mut row.idx[..w], &mut row.fwd[..w], &mut row.near[..w]);
-    let (bins, obs, sem) = (
-        &mut row.bin[..w],
-        &mut row.obstacle[..w],
-        &mut row.semantic[..w],
-    );
-    let (cx, cy, xu2, cb) = (
-        &f.col_x[..w],
-        &f.col_y[..w],
-        &f.col_xu2[..w],
-        &f.col_bin[..w],
-    );
-    let (crow, qrow) = (&crow[..w], &qrow[..w]);
-    for u in 0..w {
-        let raw = drow[u];
-        // NaN fails both comparisons
-        let valid = (raw > 0.0) & (raw < f32::INFINITY);
-        let maxr = raw >= cfg.max_depth;
-        let d = if maxr { cfg.max_depth } else { raw };
-        let d = if valid { d } else { 0.0 };
-        let inrange = d * d * (a2 + xu2[u]) <= cfg.range2_m;
-        let h = cfg.cam_h + d * b;
-        let fc = cfg.cam_col + d * (rx + cx[u]);
-        let fr = cfg.cam_row + d * (ry + cy[u]);
-        let inmap = (fc >= 0.0) & (fc < nf) & (fr >= 0.0) & (fr < nf);
-        let measured = valid & !maxr & inrange;
-        let point = measured & inmap;
-        // max-range rays may run past the vision range: the carve clamps to it
-        let carves = valid & ((inrange & !maxr) | (maxr & cfg.max_range_carves));
-        let ret = carves & (h >= cfg.explored_lo) & (h <= cfg.obstacle_hi);
-        let c = crow[u];
-        let ob = (h >= cfg.obstacle_lo) & (h <= cfg.obstacle_hi) & (c != STAIRS) & point;
-        let (ob_lo, ob_hi, st_lo, st_hi) = (
-            cfg.object_band.0,
-            cfg.object_band.1,
-            cfg.stairs_band.0,
-            cfg.stairs_band.1,
-        );
-        let labelled = ((c >= OBJECT_BASE) & (h >= ob_lo) & (h <= ob_hi))
-            | ((c == STAIRS) & (h >= st_lo) & (h <= st_hi));
-        // n*n < 2^31 is validated, so the clamped i32 arithmetic cannot overflow
-        let cell = to_i32(fr, nf).wrapping_mul(n).wrapping_add(to_i32(fc, nf));
-        idx[u] = if point { cell as u32 } else { 0 };
-        let fw = if ret { d * a } else { 0.0 };
-        fwd[u] = fw;
-        near[u] = if ob { fw } else { f32::INFINITY };
-        bins[u] = to_i32(cb[u] * ia + f.bin_offset, last_bin) as u32;
-        obs[u] = ob as u8;
-        sem[u] = (point & labelled & (qrow[u] >= cfg.min_conf)) as u8;
-        invalid += (!valid) as u32;
-        maxr_n += (valid & maxr) as u32;
-        beyond += (valid & !maxr & !inrange) as u32;
-        outside += (measured & !inmap) as u32;
-        mapped += point as u32;
-    }
-    k.invalid += invalid;
-    k.max_range += maxr_n;
-    k.beyond_range += beyond;
-    k.outside_map += outside;
-    mapped
-}
-
-/// Truncation of `x` clamped to `[0, hi]` (NaN -> 0). Rust's saturating `as i32` is scalarised by
-/// LLVM on x86; clamping first makes the unchecked conversion sound and vectorisable.
-#[inline(always)]
-fn to_i32(x: f32, hi: f32) -> i32 {
-    // max/min return the non-NaN operand, so a NaN becomes 0
-    let c = x.max(0.0).min(hi);
-    // SAFETY: c is finite and within [0, hi] with hi < 2^31.
-    unsafe { c.to_int_unchecked::<i32>() }
 }

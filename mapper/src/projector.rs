@@ -41,6 +41,8 @@ pub(crate) struct FrameFactors {
     pub t_max: f32,
     pub bin_scale: f32,
     pub bin_offset: f32,
+    /// `max |col_bin|`, to bound how much the bins move between rows.
+    pub col_bin_max: f32,
 }
 
 impl Projector {
@@ -106,6 +108,7 @@ impl Projector {
         };
         f.bin_scale = BEARING_BINS as f32 / (2.0 * f.t_max);
         f.bin_offset = f.t_max * f.bin_scale;
+        f.col_bin_max = xu_max * f.bin_scale;
         for (u, &xu) in self.xu.iter().enumerate() {
             f.col_x[u] = xu * sy * inv_res;
             f.col_y[u] = -xu * cy * inv_res;

@@ -80,3 +80,33 @@ pub(crate) fn largest_region(
     }
     best
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn picks_the_largest_component() {
+        let n = 20;
+        let mut plane = vec![0u8; n * n];
+        let mut bx = CellBox::EMPTY;
+        let mut set = |r: usize, c: usize, v: u8| {
+            plane[r * n + c] = v;
+            bx.add(r as u32, c as u32);
+        };
+        for r in 2..4 {
+            for c in 2..4 {
+                set(r, c, 9); // 4 cells
+            }
+        }
+        for c in 10..16 {
+            set(12, c, 9); // 6 cells in a row, one diagonal step
+        }
+        set(13, 16, 9);
+        set(0, 19, 1); // below threshold
+        let reg = largest_region(&plane, n, bx, 5, &mut StairScratch::default()).unwrap();
+        assert_eq!(reg.cells, 7);
+        assert!((reg.centroid_rc.0 - (12.0 + 1.0 / 7.0 + 0.5)).abs() < 1e-4);
+        assert_eq!((reg.bbox.c0, reg.bbox.c1), (10, 16));
+    }
+}

@@ -61,3 +61,21 @@ pub(crate) fn recentre(
     };
     (axis(cur.0, agent_rc.0), axis(cur.1, agent_rc.1))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::recentre;
+
+    #[test]
+    fn recentres_only_near_the_edge_and_clamps() {
+        assert_eq!(
+            recentre((240, 240), (480.0, 480.0), 960, 480, 120),
+            (240, 240)
+        );
+        assert_eq!(
+            recentre((240, 240), (700.0, 480.0), 960, 480, 120),
+            (460, 240)
+        );
+        assert_eq!(recentre((240, 240), (950.0, 5.0), 960, 480, 120), (480, 0));
+    }
+}

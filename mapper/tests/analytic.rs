@@ -136,7 +136,12 @@ fn pitched_floor_is_explored_not_obstacle_and_ceiling_is_not_obstacle() {
                 s.explored_area_m2
             );
             // a floor point 2 m ahead along the heading is explored
-            let (r, c) = m.world_to_cell(2.0 * std::f32::consts::FRAC_1_SQRT_2, 2.0 * std::f32::consts::FRAC_1_SQRT_2).unwrap();
+            let (r, c) = m
+                .world_to_cell(
+                    2.0 * std::f32::consts::FRAC_1_SQRT_2,
+                    2.0 * std::f32::consts::FRAC_1_SQRT_2,
+                )
+                .unwrap();
             let f = m.floor(0).unwrap();
             assert_eq!(f.plane(EXPLORED)[r * f.cells() + c], 255, "pitch {pitch}");
         }
@@ -385,4 +390,68 @@ fn explored_growth_is_proportional() {
         }
     }
     assert!(areas.windows(2).all(|w| w[1] > w[0]));
+}
+
+#[test]
+fn channel_table_layout() {
+    let m = Mapper::new(MapParams::default()).unwrap();
+    let t = m.channels();
+    assert_eq!(t.len(), 4 + category::NUM_OBJECTS + 1);
+    assert_eq!(t[FIRST_OBJECT].category, CHAIR);
+    assert_eq!(t.last().unwrap().category, STAIRS);
+    assert_eq!(m.window_len(), t.len() * 480 * 480);
+    let few = Mapper::new(MapParams {
+        categories: vec![TABLE],
+        ..MapParams::default()
+    })
+    .unwrap();
+    assert_eq!(few.num_channels(), 6);
+    assert!(Mapper::new(MapParams {
+        categories: vec![STAIRS],
+        ..MapParams::default()
+    })
+    .is_err());
+}
+
+#[test]
+fn bench_cli_reads_a_semexp_dump() {
+    let dir = std::env::temp_dir().join(format!("mfnp_mapper_dump_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (w, h) = (64usize, 48usize);
+    let write = |name: &str, v: &[f32]| {
+        let bytes: Vec<u8> = v.iter().flat_map(|x| x.to_le_bytes()).collect();
+        std::fs::write(dir.join(name), bytes).unwrap();
+    };
+    write("t.depth_cm.f32", &vec![250.0; w * h]);
+    let mut sem = vec![0.0f32; 16 * w * h];
+    sem[..w * h].fill(1.0); // channel 0 = chair everywhere
+    write("t.sem.f32", &sem);
+    let header = format!(
+        r#"{{"name":"t","frame_w":{w},"frame_h":{h},"hfov_deg":79.0,"camera_height_m":0.88,
+        "pose_after_m_m_deg":[12.0,12.0,30.0],
+        "files":{{"depth_cm":{{"file":"t.depth_cm.f32","shape":[{h},{w}]}},
+                  "sem":{{"file":"t.sem.f32","shape":[16,{h},{w}]}}}}}}"#
+    );
+    std::fs::write(dir.join("t.json"), header).unwrap();
+    let f = mfnp_mapper::bench::load_semexp_dump(&dir.join("t.json")).unwrap();
+    assert!(f.category.iter().all(|&c| c == CHAIR) && f.depth_m.iter().all(|&d| d == 2.5));
+    let args: Vec<String> = [
+        "--frame",
+        dir.join("t.json").to_str().unwrap(),
+        "--repeat",
+        "3",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    let line = mfnp_mapper::bench_cli(&args).unwrap();
+    let v: serde_json::Value = serde_json::from_str(&line).unwrap();
+    assert_eq!(v["frame"], "t");
+    assert_eq!(v["width"], 64);
+    assert_eq!(v["repeat"], 3);
+    assert!(
+        v["median_ms"].as_f64().unwrap() > 0.0
+            && v["p99_ms"].as_f64().unwrap() >= v["median_ms"].as_f64().unwrap()
+    );
+    std::fs::remove_dir_all(&dir).ok();
 }

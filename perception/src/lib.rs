@@ -1,8 +1,10 @@
 //! Perception: frame sources (the simulator, a recording, a real camera later), segmentation
 //! backends, sanitising of bad input, and the process that publishes `camera/frame` zero-copy.
 
+pub mod noise;
 mod process;
 pub mod sanitize;
+pub mod sim_lockstep;
 pub mod source;
 pub mod test_pattern;
 

@@ -3,7 +3,7 @@
 
 use std::time::Duration;
 
-use mfnp_shared::config::{Config, FrameSourceKind};
+use mfnp_shared::config::{Config, FrameSourceKind, RunMode};
 use mfnp_shared::msg::{CameraFrame, NavCmd, RobotState, CMD_DISCRETE};
 use mfnp_shared::runtime::{create_node, now_ns, ms_to_ns, Inlet, Outlet, Shutdown, Systemd};
 use mfnp_shared::services;
@@ -30,6 +30,9 @@ pub fn make_source(cfg: &Config) -> Result<Box<dyn FrameSource>, String> {
 }
 
 pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
+    if cfg.perception.source == FrameSourceKind::Simulator && cfg.graph.mode == RunMode::Lockstep {
+        return crate::sim_lockstep::run(cfg, shutdown);
+    }
     let mut source = make_source(cfg)?;
     let node = create_node(&cfg.graph, "perception").map_err(|e| e.to_string())?;
     let mut frames = Outlet::<CameraFrame>::open(&node, services::CAMERA_FRAME).map_err(|e| e.to_string())?;

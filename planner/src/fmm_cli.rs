@@ -34,7 +34,9 @@ pub fn parse_args(args: &[String]) -> Result<FmmArgs, CliError> {
     let mut it = args.iter();
     while let Some(a) = it.next() {
         let mut value = |name: &str| {
-            it.next().cloned().ok_or_else(|| CliError(format!("{name} needs a value\n{USAGE}")))
+            it.next()
+                .cloned()
+                .ok_or_else(|| CliError(format!("{name} needs a value\n{USAGE}")))
         };
         match a.as_str() {
             "--grid" => grid = Some(PathBuf::from(value("--grid")?)),
@@ -59,9 +61,16 @@ pub fn parse_args(args: &[String]) -> Result<FmmArgs, CliError> {
     }
     let grid = grid.ok_or_else(|| CliError(format!("--grid is required\n{USAGE}")))?;
     if out.is_none() && repeat == 0 {
-        return Err(CliError(format!("nothing to do: give --out and/or --repeat\n{USAGE}")));
+        return Err(CliError(format!(
+            "nothing to do: give --out and/or --repeat\n{USAGE}"
+        )));
     }
-    Ok(FmmArgs { grid, out, repeat, order })
+    Ok(FmmArgs {
+        grid,
+        out,
+        repeat,
+        order,
+    })
 }
 
 /// A dump header with the grid loaded.
@@ -84,7 +93,12 @@ pub fn load_dump(header: &Path) -> Result<DumpedGrid, CliError> {
         v.get(k)
             .and_then(|x| x.as_u64())
             .map(|x| x as usize)
-            .ok_or_else(|| CliError(format!("header {}: missing integer '{k}'", header.display())))
+            .ok_or_else(|| {
+                CliError(format!(
+                    "header {}: missing integer '{k}'",
+                    header.display()
+                ))
+            })
     };
     let rows = field("rows")?;
     let cols = field("cols")?;
@@ -93,7 +107,11 @@ pub fn load_dump(header: &Path) -> Result<DumpedGrid, CliError> {
         .and_then(|f| f.get("grid"))
         .and_then(|g| g.as_str())
         .ok_or_else(|| CliError(format!("header {}: missing files.grid", header.display())))?;
-    let name = v.get("name").and_then(|n| n.as_str()).unwrap_or(grid_file).to_string();
+    let name = v
+        .get("name")
+        .and_then(|n| n.as_str())
+        .unwrap_or(grid_file)
+        .to_string();
     let dir = header.parent().unwrap_or(Path::new("."));
     let gpath = dir.join(grid_file);
     let codes = std::fs::read(&gpath)
@@ -108,7 +126,12 @@ pub fn load_dump(header: &Path) -> Result<DumpedGrid, CliError> {
             codes.len()
         )));
     }
-    Ok(DumpedGrid { name, rows, cols, codes })
+    Ok(DumpedGrid {
+        name,
+        rows,
+        cols,
+        codes,
+    })
 }
 
 /// Timing of repeated solves (solve only, no file I/O).
@@ -128,13 +151,21 @@ pub fn time_solves(
     let mut ms = Vec::with_capacity(repeat.max(1));
     for _ in 0..repeat.max(1) {
         let t0 = Instant::now();
-        fm.solve_coded(&g.codes, g.rows, g.cols, opts).map_err(|e| CliError(e.to_string()))?;
+        fm.solve_coded(&g.codes, g.rows, g.cols, opts)
+            .map_err(|e| CliError(e.to_string()))?;
         ms.push(t0.elapsed().as_secs_f64() * 1e3);
     }
     ms.sort_by(f64::total_cmp);
     let n = ms.len();
-    let median = if n % 2 == 1 { ms[n / 2] } else { 0.5 * (ms[n / 2 - 1] + ms[n / 2]) };
-    Ok(Timing { median_ms: median, min_ms: ms[0] })
+    let median = if n % 2 == 1 {
+        ms[n / 2]
+    } else {
+        0.5 * (ms[n / 2 - 1] + ms[n / 2])
+    };
+    Ok(Timing {
+        median_ms: median,
+        min_ms: ms[0],
+    })
 }
 
 /// Write a row-major f32 little-endian field.
@@ -151,12 +182,16 @@ pub fn write_f32(path: &Path, data: &[f32]) -> Result<(), CliError> {
 pub fn run(args: &[String]) -> Result<Option<String>, CliError> {
     let a = parse_args(args)?;
     let g = load_dump(&a.grid)?;
-    let opts = SolveOptions { order: a.order, ..SolveOptions::default() };
+    let opts = SolveOptions {
+        order: a.order,
+        ..SolveOptions::default()
+    };
     let mut fm = FastMarcher::new();
     let timing = time_solves(&mut fm, &g, &opts, a.repeat)?;
     if let Some(out) = &a.out {
         let mut field = vec![0.0f32; g.rows * g.cols];
-        fm.write_field(&mut field, f32::NAN).map_err(|e| CliError(e.to_string()))?;
+        fm.write_field(&mut field, f32::NAN)
+            .map_err(|e| CliError(e.to_string()))?;
         write_f32(out, &field)?;
     }
     if a.repeat == 0 {

@@ -123,13 +123,23 @@ pub fn frontier_candidates(
 ) -> Result<FrontierResult, FrontierError> {
     check_len(rows, cols, &[obstacle.len(), explored.len()])?;
     if agent.0 >= rows || agent.1 >= cols {
-        return Err(FrontierError::AgentOutsideMap { row: agent.0, col: agent.1 });
+        return Err(FrontierError::AgentOutsideMap {
+            row: agent.0,
+            col: agent.1,
+        });
     }
     let n = rows * cols;
     let thr = params.threshold;
     s.blocked.resize(n, 0);
     s.traversible.resize(n, 0);
-    s.inflater.dilate(obstacle, rows, cols, params.obstacle_radius, thr, &mut s.blocked)?;
+    s.inflater.dilate(
+        obstacle,
+        rows,
+        cols,
+        params.obstacle_radius,
+        thr,
+        &mut s.blocked,
+    )?;
 
     // Frontier: explored, not inflated obstacle, with an unexplored 4-neighbour in the map.
     s.frontier.clear();
@@ -153,9 +163,15 @@ pub fn frontier_candidates(
         }
     }
 
-    // One distance field from the agent; the agent cell is a source even if inflated.
+    // One distance field from the agent over the inflated map (unknown counts as free).
     for (t, &b) in s.traversible.iter_mut().zip(&s.blocked) {
         *t = (b == 0) as u8;
+    }
+    // The agent may stand inside the inflation band: free its 3x3 so the front can leave.
+    for r in agent.0.saturating_sub(1)..(agent.0 + 2).min(rows) {
+        for c in agent.1.saturating_sub(1)..(agent.1 + 2).min(cols) {
+            s.traversible[r * cols + c] = 1;
+        }
     }
     let opts = SolveOptions::default();
     // Inputs were checked above, so the solve cannot fail; treat a failure as "no distances".
@@ -164,7 +180,10 @@ pub fn frontier_candidates(
         .solve(&s.traversible, rows, cols, Sources::Cells(&[agent]), &opts)
         .is_ok();
 
-    let mut result = FrontierResult { frontier_cells, ..Default::default() };
+    let mut result = FrontierResult {
+        frontier_cells,
+        ..Default::default()
+    };
     s.labels.clear();
     s.labels.resize(n, 0);
     let mut label = 0u32;
@@ -200,7 +219,9 @@ pub fn frontier_candidates(
                 best = Some((reach, d2, m as usize));
             }
         }
-        let Some((reach, _, rep)) = best else { continue };
+        let Some((reach, _, rep)) = best else {
+            continue;
+        };
         if !reach {
             result.dropped_unreachable += 1;
             continue;
@@ -217,7 +238,9 @@ pub fn frontier_candidates(
             label,
         });
     }
-    result.candidates.sort_by(|a, b| b.score.total_cmp(&a.score));
+    result
+        .candidates
+        .sort_by(|a, b| b.score.total_cmp(&a.score));
     if params.max_candidates > 0 {
         result.candidates.truncate(params.max_candidates);
     }

@@ -11,7 +11,11 @@ pub struct Grid<T> {
 impl<T: Copy> Grid<T> {
     /// A grid filled with `value`.
     pub fn new(rows: usize, cols: usize, value: T) -> Self {
-        Self { rows, cols, data: vec![value; rows * cols] }
+        Self {
+            rows,
+            cols,
+            data: vec![value; rows * cols],
+        }
     }
 
     /// Wrap existing row-major data; `None` when the length does not match.
@@ -62,7 +66,8 @@ impl<T: Copy> Grid<T> {
     /// Cell value, or `None` outside the grid.
     #[inline]
     pub fn get(&self, r: isize, c: isize) -> Option<T> {
-        self.contains(r, c).then(|| self.data[r as usize * self.cols + c as usize])
+        self.contains(r, c)
+            .then(|| self.data[r as usize * self.cols + c as usize])
     }
 
     /// Set a cell; out-of-range writes are ignored (callers mark blocks near the border).
@@ -92,7 +97,11 @@ pub struct SizeError {
 
 impl std::fmt::Display for SizeError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "buffer has {} cells, expected {}", self.got, self.expected)
+        write!(
+            f,
+            "buffer has {} cells, expected {}",
+            self.got, self.expected
+        )
     }
 }
 

@@ -38,12 +38,20 @@ impl Inflater {
             let h = &mut self.hdist[r * cols..(r + 1) * cols];
             let mut last = far;
             for c in 0..cols {
-                last = if m[c] > threshold { 0 } else { last.saturating_add(1) };
+                last = if m[c] > threshold {
+                    0
+                } else {
+                    last.saturating_add(1)
+                };
                 h[c] = last;
             }
             last = far;
             for c in (0..cols).rev() {
-                last = if m[c] > threshold { 0 } else { last.saturating_add(1) };
+                last = if m[c] > threshold {
+                    0
+                } else {
+                    last.saturating_add(1)
+                };
                 h[c] = h[c].min(last);
             }
         }
@@ -82,7 +90,11 @@ pub struct TraversibleParams {
 
 impl Default for TraversibleParams {
     fn default() -> Self {
-        Self { obstacle_threshold: 0, inflate_radius: 3, agent_clear_radius: 1 }
+        Self {
+            obstacle_threshold: 0,
+            inflate_radius: 3,
+            agent_clear_radius: 1,
+        }
     }
 }
 
@@ -101,8 +113,19 @@ pub fn build_traversible(
     blocked: &mut [u8],
     traversible: &mut [u8],
 ) -> Result<(), SizeError> {
-    check_len(rows, cols, &[obstacle.len(), blocked.len(), traversible.len()])?;
-    inflater.dilate(obstacle, rows, cols, params.inflate_radius, params.obstacle_threshold, blocked)?;
+    check_len(
+        rows,
+        cols,
+        &[obstacle.len(), blocked.len(), traversible.len()],
+    )?;
+    inflater.dilate(
+        obstacle,
+        rows,
+        cols,
+        params.inflate_radius,
+        params.obstacle_threshold,
+        blocked,
+    )?;
     if let Some(col) = collision {
         check_len(rows, cols, &[col.len()])?;
         for (b, &c) in blocked.iter_mut().zip(col) {

@@ -8,6 +8,7 @@
 //! covering [c, c+1) x [r, r+1); headings are `atan2(d_row, d_col)`. With rows growing along
 //! world +y this is the usual counter-clockwise yaw, so TURN_LEFT adds +30 deg.
 
+// The real-time control loop (`control_loop`) is owned by the process glue and slots in here.
 pub mod collision;
 pub mod fmm;
 pub mod fmm_cli;

@@ -1,1 +1,418 @@
-//! TODO
+//! From a goal distance field to the next motion: Habitat discrete actions for lockstep
+//! evaluation and a continuous (vx, vy, yaw rate) command for the Go1.
+//!
+//! The field is a `FastMarcher` solved from the (inflated) goal over the traversible map;
+//! `traversible` is that same map (1 free, 0 inflated obstacle / collision mark). Poses are
+//! in cells: x = column, y = row, heading = atan2(d_row, d_col) (see the crate doc).
+
+use crate::fmm::FastMarcher;
+use std::f32::consts::PI;
+
+/// Agent pose in grid cells.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Pose2 {
+    pub x: f32,
+    pub y: f32,
+    pub heading: f32,
+}
+
+impl Pose2 {
+    pub fn cell(&self) -> (isize, isize) {
+        (self.y.floor() as isize, self.x.floor() as isize)
+    }
+}
+
+/// Habitat ObjectNav actions (ids as in Habitat). The planner never emits LookUp/LookDown.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Action {
+    Stop = 0,
+    MoveForward = 1,
+    TurnLeft = 2,
+    TurnRight = 3,
+    LookUp = 4,
+    LookDown = 5,
+}
+
+/// Wrap to (-pi, pi].
+pub fn wrap(a: f32) -> f32 {
+    let mut r = a % (2.0 * PI);
+    if r <= -PI {
+        r += 2.0 * PI;
+    } else if r > PI {
+        r -= 2.0 * PI;
+    }
+    r
+}
+
+fn free_at(trav: &[u8], rows: usize, cols: usize, r: isize, c: isize) -> bool {
+    r >= 0
+        && c >= 0
+        && (r as usize) < rows
+        && (c as usize) < cols
+        && trav[r as usize * cols + c as usize] > 0
+}
+
+/// True when the straight segment from (x0, y0) to (x1, y1) crosses no blocked cell, the
+/// start cell excepted (the agent may stand in an inflated band after a slide).
+pub fn segment_clear(
+    trav: &[u8],
+    rows: usize,
+    cols: usize,
+    x0: f32,
+    y0: f32,
+    x1: f32,
+    y1: f32,
+) -> bool {
+    let len = ((x1 - x0).powi(2) + (y1 - y0).powi(2)).sqrt();
+    let steps = (len / 0.25).ceil().max(1.0) as usize;
+    let start = (y0.floor() as isize, x0.floor() as isize);
+    (1..=steps).all(|k| {
+        let f = k as f32 / steps as f32;
+        let (r, c) = (
+            (y0 + f * (y1 - y0)).floor() as isize,
+            (x0 + f * (x1 - x0)).floor() as isize,
+        );
+        (r, c) == start || free_at(trav, rows, cols, r, c)
+    })
+}
+
+/// Discrete policy tunables (SemExp/L3MVN values as defaults).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DiscreteParams {
+    /// Forward step and short-term-goal ring radius, cells (0.25 m).
+    pub step_cells: f32,
+    /// Turn increment (30 deg) and dead band (half of it).
+    pub turn_rad: f32,
+    pub deadband_rad: f32,
+    /// STOP / reached when the field at the agent is below this (cells).
+    pub stop_radius_cells: f32,
+    /// Candidate cells whose decrease exceeds ratio * offset are inconsistent jumps.
+    pub inconsistency_ratio: f32,
+}
+
+impl Default for DiscreteParams {
+    fn default() -> Self {
+        Self {
+            step_cells: 5.0,
+            turn_rad: 30f32.to_radians(),
+            deadband_rad: 15f32.to_radians(),
+            stop_radius_cells: 5.0,
+            inconsistency_ratio: 1.5,
+        }
+    }
+}
+
+/// What the discrete policy decided and why.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Decision {
+    pub action: Action,
+    /// Short-term goal cell (row, col).
+    pub stg: Option<(usize, usize)>,
+    /// Within the stop radius of the goal.
+    pub reached: bool,
+    /// No cell ahead decreases the distance (or the agent is unreachable): re-plan.
+    pub replan: bool,
+    /// Field value at the agent, cells.
+    pub distance_cells: f32,
+}
+
+/// Stateful discrete policy: remembers a committed heading when the straight step toward the
+/// short-term goal is blocked, so it does not flip between left and right turns.
+#[derive(Debug, Clone, Default)]
+pub struct DiscretePolicy {
+    pub params: DiscreteParams,
+    committed: Option<f32>,
+}
+
+impl DiscretePolicy {
+    pub fn new(params: DiscreteParams) -> Self {
+        Self {
+            params,
+            committed: None,
+        }
+    }
+
+    /// Forget the committed heading (new goal or new episode).
+    pub fn reset(&mut self) {
+        self.committed = None;
+    }
+
+    /// Next action. `goal_is_target`: STOP on arrival (object goal) instead of only flagging
+    /// `reached` (frontier goal; the decider then picks a new goal).
+    pub fn act(
+        &mut self,
+        field: &FastMarcher,
+        trav: &[u8],
+        pose: Pose2,
+        goal_is_target: bool,
+    ) -> Decision {
+        let p = self.params;
+        let (rows, cols) = (field.rows(), field.cols());
+        let (ar, ac) = pose.cell();
+        let d0 = field.distance(ar, ac);
+        let mut dec = Decision {
+            action: Action::TurnLeft,
+            stg: None,
+            reached: false,
+            replan: false,
+            distance_cells: d0,
+        };
+        if trav.len() != rows * cols || !d0.is_finite() {
+            dec.replan = true;
+            return dec;
+        }
+        if d0 <= p.stop_radius_cells {
+            dec.reached = true;
+            dec.action = if goal_is_target {
+                Action::Stop
+            } else {
+                Action::TurnLeft
+            };
+            return dec;
+        }
+        // Short-term goal: the lowest consistent, visible cell on the ring (step-1, step].
+        let k = p.step_cells.ceil() as isize;
+        let mut best: Option<(f32, isize, isize)> = None;
+        for dr in -k..=k {
+            for dc in -k..=k {
+                let (r, c) = (ar + dr, ac + dc);
+                let (cx, cy) = (c as f32 + 0.5, r as f32 + 0.5);
+                let e = ((cx - pose.x).powi(2) + (cy - pose.y).powi(2)).sqrt();
+                if e <= p.step_cells - 1.0 || e > p.step_cells {
+                    continue;
+                }
+                let v = field.distance(r, c);
+                if !v.is_finite() || v - d0 < -p.inconsistency_ratio * e {
+                    continue;
+                }
+                if !segment_clear(trav, rows, cols, pose.x, pose.y, cx, cy) {
+                    continue;
+                }
+                if best.is_none_or(|b| v < b.0) {
+                    best = Some((v, r, c));
+                }
+            }
+        }
+        let Some((v, r, c)) = best else {
+            dec.replan = true;
+            return dec;
+        };
+        dec.stg = Some((r as usize, c as usize));
+        dec.replan = v - d0 > -1e-4;
+        let to_stg =
+            ((r as f32 + 0.5 - pose.y).atan2(c as f32 + 0.5 - pose.x)).rem_euclid(2.0 * PI);
+        let target = self.committed.unwrap_or(to_stg);
+        let rel = wrap(target - pose.heading);
+        if rel > p.deadband_rad {
+            dec.action = Action::TurnLeft;
+        } else if rel < -p.deadband_rad {
+            dec.action = Action::TurnRight;
+        } else if self.forward_clear(trav, rows, cols, pose) {
+            self.committed = None;
+            dec.action = Action::MoveForward;
+        } else {
+            // Blocked inside the dead band: commit to the best reachable discrete heading.
+            let h = self
+                .best_heading(field, trav, pose)
+                .unwrap_or(pose.heading + p.turn_rad);
+            self.committed = Some(h.rem_euclid(2.0 * PI));
+            dec.action = if wrap(h - pose.heading) >= 0.0 {
+                Action::TurnLeft
+            } else {
+                Action::TurnRight
+            };
+        }
+        dec
+    }
+
+    fn forward_clear(&self, trav: &[u8], rows: usize, cols: usize, pose: Pose2) -> bool {
+        let (s, c) = pose.heading.sin_cos();
+        let d = self.params.step_cells;
+        segment_clear(
+            trav,
+            rows,
+            cols,
+            pose.x,
+            pose.y,
+            pose.x + d * c,
+            pose.y + d * s,
+        )
+    }
+
+    /// Among the headings reachable by whole turns, the one whose clear forward step lands on
+    /// the lowest field value (the current heading excluded: it is blocked).
+    fn best_heading(&self, field: &FastMarcher, trav: &[u8], pose: Pose2) -> Option<f32> {
+        let p = self.params;
+        let n = (2.0 * PI / p.turn_rad).round().max(1.0) as i32;
+        let (rows, cols) = (field.rows(), field.cols());
+        let mut best: Option<(f32, f32)> = None;
+        for k in 1..n {
+            let h = pose.heading + k as f32 * p.turn_rad;
+            let (s, c) = h.sin_cos();
+            let (x1, y1) = (pose.x + p.step_cells * c, pose.y + p.step_cells * s);
+            if !segment_clear(trav, rows, cols, pose.x, pose.y, x1, y1) {
+                continue;
+            }
+            let v = field.distance(y1.floor() as isize, x1.floor() as isize);
+            // Small turn cost so equal values prefer fewer turns.
+            let turns = k.min(n - k) as f32;
+            let cost = v + 0.01 * turns;
+            if v.is_finite() && best.is_none_or(|b| cost < b.0) {
+                best = Some((cost, h));
+            }
+        }
+        best.map(|b| b.1)
+    }
+}
+
+/// Velocity limits, body frame (vx forward, vy left), m/s and rad/s.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VelocityLimits {
+    pub vx_min: f32,
+    pub vx_max: f32,
+    pub vy_max: f32,
+    pub yaw_rate_max: f32,
+}
+
+impl VelocityLimits {
+    /// Go1 trot gait.
+    pub const TROT: Self = Self {
+        vx_min: -1.1,
+        vx_max: 1.5,
+        vy_max: 1.0,
+        yaw_rate_max: 4.0,
+    };
+    /// Go1 stair gait.
+    pub const STAIRS: Self = Self {
+        vx_min: -0.2,
+        vx_max: 0.25,
+        vy_max: 0.15,
+        yaw_rate_max: 0.7,
+    };
+}
+
+/// Pure-pursuit tunables.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PursuitParams {
+    /// Arc length along the descent path to the lookahead point, cells.
+    pub lookahead_cells: usize,
+    /// Speed ramps down linearly inside this distance to the goal, metres.
+    pub slow_radius_m: f32,
+    pub stop_radius_cells: f32,
+    /// Rotate in place above this heading error.
+    pub rotate_in_place_rad: f32,
+    /// Yaw rate per rad of heading error.
+    pub k_yaw: f32,
+    /// The command is rejected if holding it this long would enter a blocked cell.
+    pub safety_horizon_s: f32,
+    pub cell_size_m: f32,
+}
+
+impl Default for PursuitParams {
+    fn default() -> Self {
+        Self {
+            lookahead_cells: 10,
+            slow_radius_m: 1.0,
+            stop_radius_cells: 5.0,
+            rotate_in_place_rad: 45f32.to_radians(),
+            k_yaw: 2.0,
+            safety_horizon_s: 0.5,
+            cell_size_m: crate::CELL_SIZE_M,
+        }
+    }
+}
+
+/// A continuous command with the reason flags.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct VelocityCommand {
+    pub vx: f32,
+    pub vy: f32,
+    pub yaw_rate: f32,
+    pub reached: bool,
+    /// Translation suppressed because it would enter a blocked cell (or no path).
+    pub blocked: bool,
+    /// Lookahead point (x, y) in cells.
+    pub lookahead: Option<(f32, f32)>,
+}
+
+/// Follow the steepest-descent path of `field` up to `n` cells; returns the last cell reached.
+pub fn descent_path_point(
+    field: &FastMarcher,
+    trav: &[u8],
+    start: (isize, isize),
+    n: usize,
+) -> (isize, isize) {
+    let (rows, cols) = (field.rows(), field.cols());
+    let mut cur = start;
+    let mut v = field.distance(cur.0, cur.1);
+    let mut len = 0.0f32;
+    while len < n as f32 {
+        let mut next = None;
+        for (dr, dc) in [
+            (-1, 0),
+            (1, 0),
+            (0, -1),
+            (0, 1),
+            (-1, -1),
+            (-1, 1),
+            (1, -1),
+            (1, 1),
+        ] {
+            let (r, c) = (cur.0 + dr, cur.1 + dc);
+            let w = field.distance(r, c);
+            if w < v && free_at(trav, rows, cols, r, c) && next.is_none_or(|(bw, _, _)| w < bw) {
+                next = Some((w, (r, c), if dr != 0 && dc != 0 { 1.414 } else { 1.0 }));
+            }
+        }
+        let Some((w, cell, step)) = next else { break };
+        cur = cell;
+        v = w;
+        len += step;
+    }
+    cur
+}
+
+/// Pure pursuit toward a lookahead point on the descent path, within `limits`.
+pub fn velocity_command(
+    field: &FastMarcher,
+    trav: &[u8],
+    pose: Pose2,
+    limits: &VelocityLimits,
+    p: &PursuitParams,
+) -> VelocityCommand {
+    let (rows, cols) = (field.rows(), field.cols());
+    let mut cmd = VelocityCommand::default();
+    let cell = pose.cell();
+    let d0 = field.distance(cell.0, cell.1);
+    if trav.len() != rows * cols || !d0.is_finite() {
+        cmd.blocked = true;
+        return cmd;
+    }
+    if d0 <= p.stop_radius_cells {
+        cmd.reached = true;
+        return cmd;
+    }
+    let (lr, lc) = descent_path_point(field, trav, cell, p.lookahead_cells);
+    let (tx, ty) = (lc as f32 + 0.5, lr as f32 + 0.5);
+    cmd.lookahead = Some((tx, ty));
+    let err = wrap((ty - pose.y).atan2(tx - pose.x) - pose.heading);
+    cmd.yaw_rate = (p.k_yaw * err).clamp(-limits.yaw_rate_max, limits.yaw_rate_max);
+    if err.abs() <= p.rotate_in_place_rad {
+        let dist_m = d0 * p.cell_size_m;
+        let ramp = (dist_m / p.slow_radius_m.max(1e-3)).min(1.0);
+        cmd.vx = (limits.vx_max * err.cos() * ramp).clamp(limits.vx_min.max(0.0), limits.vx_max);
+    }
+    // Safety: the straight motion held for the horizon must stay in free cells.
+    let (s, c) = pose.heading.sin_cos();
+    let k = p.safety_horizon_s / p.cell_size_m;
+    let (dx, dy) = ((cmd.vx * c - cmd.vy * s) * k, (cmd.vx * s + cmd.vy * c) * k);
+    if (cmd.vx != 0.0 || cmd.vy != 0.0)
+        && !segment_clear(trav, rows, cols, pose.x, pose.y, pose.x + dx, pose.y + dy)
+    {
+        cmd.vx = 0.0;
+        cmd.vy = 0.0;
+        cmd.blocked = true;
+    }
+    cmd.vy = cmd.vy.clamp(-limits.vy_max, limits.vy_max);
+    cmd
+}

@@ -2,7 +2,8 @@
 
 use std::process::ExitCode;
 
-const USAGE: &str = "usage: planner <subcommand> [args]\n  fmm   solve a dumped grid (planner fmm --help)";
+const USAGE: &str =
+    "usage: planner <subcommand> [args]\n  fmm   solve a dumped grid (planner fmm --help)";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();

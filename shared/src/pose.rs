@@ -23,8 +23,10 @@ impl CameraPose {
         let (sp, cp) = self.pitch.sin_cos();
         let (sy, cy) = self.yaw.sin_cos();
         // Camera frame -> body frame (x forward, y left, z up), with pitch about the left axis.
-        let fwd = c[2] * cp - c[1] * sp;
-        let up = c[2] * sp + c[1] * cp;
+        // The optical axis points along (cos p, sin p) in (forward, up); the image's down axis
+        // along (sin p, -cos p).
+        let fwd = c[2] * cp + c[1] * sp;
+        let up = c[2] * sp - c[1] * cp;
         let left = -c[0];
         [fwd * cy - left * sy, fwd * sy + left * cy, up]
     }
@@ -63,6 +65,11 @@ mod tests {
         // Looking down 30 deg: the forward ray drops.
         let d = CameraPose { pitch: -30f32.to_radians(), ..p }.rotate_to_world([0.0, 0.0, 1.0]);
         assert!((d[2] + 0.5).abs() < 1e-5);
+        // The image's down axis points down when level, and forward-down when looking down.
+        let down = p.rotate_to_world([0.0, 1.0, 0.0]);
+        assert!((down[2] + 1.0).abs() < 1e-5, "{down:?}");
+        let down_pitched = CameraPose { pitch: -30f32.to_radians(), ..p }.rotate_to_world([0.0, 1.0, 0.0]);
+        assert!(down_pitched[2] < -0.8 && down_pitched[1] < -0.4, "{down_pitched:?}");
         assert!((wrap_angle(3.0 * std::f32::consts::PI) - std::f32::consts::PI).abs() < 1e-5);
     }
 }

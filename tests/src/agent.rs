@@ -21,7 +21,13 @@ pub struct AgentState {
 
 impl AgentState {
     pub fn camera_pose(&self) -> CameraPose {
-        CameraPose { x: self.x, y: self.y, z: self.z + CAMERA_HEIGHT, yaw: self.yaw, pitch: self.pitch }
+        CameraPose {
+            x: self.x,
+            y: self.y,
+            z: self.z + CAMERA_HEIGHT,
+            yaw: self.yaw,
+            pitch: self.pitch,
+        }
     }
     pub fn position(&self) -> [f32; 3] {
         [self.x, self.y, self.z]
@@ -44,7 +50,9 @@ pub enum Action {
 impl Action {
     pub fn from_id(id: u8) -> Option<Action> {
         use Action::*;
-        [Stop, MoveForward, TurnLeft, TurnRight, LookUp, LookDown].get(id as usize).copied()
+        [Stop, MoveForward, TurnLeft, TurnRight, LookUp, LookDown]
+            .get(id as usize)
+            .copied()
     }
 }
 
@@ -93,7 +101,14 @@ impl NavGrid {
     /// An agent standing at (x, y) on the surface nearest `z_hint`, if navigable.
     pub fn place(&self, x: f32, y: f32, z_hint: f32, yaw: f32) -> Option<AgentState> {
         let (floor, z) = self.locate(x, y, z_hint)?;
-        Some(AgentState { x, y, z, floor, yaw: wrap_angle(yaw), pitch: 0.0 })
+        Some(AgentState {
+            x,
+            y,
+            z,
+            floor,
+            yaw: wrap_angle(yaw),
+            pitch: 0.0,
+        })
     }
 
     /// Move along (dx, dy) until blocked, without sliding. Returns the horizontal distance moved.
@@ -120,14 +135,19 @@ impl NavGrid {
                     let (mut lo, mut hi) = (0.0f32, d - done);
                     for _ in 0..8 {
                         let mid = 0.5 * (lo + hi);
-                        if self.step_to(s.floor, s.z, s.x + ux * mid, s.y + uy * mid).is_some() {
+                        if self
+                            .step_to(s.floor, s.z, s.x + ux * mid, s.y + uy * mid)
+                            .is_some()
+                        {
                             lo = mid;
                         } else {
                             hi = mid;
                         }
                     }
                     if lo > 0.0 {
-                        if let Some((l, z)) = self.step_to(s.floor, s.z, s.x + ux * lo, s.y + uy * lo) {
+                        if let Some((l, z)) =
+                            self.step_to(s.floor, s.z, s.x + ux * lo, s.y + uy * lo)
+                        {
                             s.x += ux * lo;
                             s.y += uy * lo;
                             s.floor = l;
@@ -149,7 +169,9 @@ impl NavGrid {
             Action::Stop => return StepResult::default(),
             Action::TurnLeft => s.yaw = wrap_angle(s.yaw + TURN_DEG.to_radians()),
             Action::TurnRight => s.yaw = wrap_angle(s.yaw - TURN_DEG.to_radians()),
-            Action::LookUp => s.pitch = (s.pitch + TILT_DEG.to_radians()).min(MAX_PITCH_DEG.to_radians()),
+            Action::LookUp => {
+                s.pitch = (s.pitch + TILT_DEG.to_radians()).min(MAX_PITCH_DEG.to_radians())
+            }
             Action::LookDown => {
                 s.pitch = (s.pitch - TILT_DEG.to_radians()).max(-MAX_PITCH_DEG.to_radians())
             }
@@ -182,7 +204,11 @@ impl NavGrid {
             return Err(MotionError::BadDt);
         }
         let speed = (vx * vx + vy * vy).sqrt();
-        let k = if speed > MAX_SPEED { MAX_SPEED / speed } else { 1.0 };
+        let k = if speed > MAX_SPEED {
+            MAX_SPEED / speed
+        } else {
+            1.0
+        };
         let w = yaw_rate.clamp(-MAX_YAW_RATE, MAX_YAW_RATE);
         let clamped = k < 1.0 || w != yaw_rate;
         let before = *s;
@@ -194,7 +220,8 @@ impl NavGrid {
         let moved = self.slide_free_move(s, dx, dy);
         s.yaw = wrap_angle(s.yaw + w * dt);
         Ok(MotionResult {
-            collided: asked > 0.0 && moved * moved + 1e-5 * (asked / FORWARD_STEP).powi(2) < asked * asked,
+            collided: asked > 0.0
+                && moved * moved + 1e-5 * (asked / FORWARD_STEP).powi(2) < asked * asked,
             displacement: dist3(&before, s),
             floor_changed: before.floor != s.floor,
             on_stairs: self.is_stair(s.floor, s.x, s.y),
@@ -209,4 +236,113 @@ impl NavGrid {
 
 fn dist3(a: &AgentState, b: &AgentState) -> f32 {
     ((a.x - b.x).powi(2) + (a.y - b.y).powi(2) + (a.z - b.z).powi(2)).sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::world::World;
+
+    fn world() -> World {
+        World::generate(200_000)
+    }
+
+    #[test]
+    fn walls_stop_without_sliding() {
+        let w = world();
+        let nav = &w.nav;
+        // Walk west from a navigable cell until blocked; the heading never changes and y is kept.
+        let n = (0..nav.nav.len())
+            .find(|&n| nav.nav[n] && nav.stair[n] == 0)
+            .unwrap();
+        let c = nav.center(n);
+        let mut s = nav.place(c[0], c[1], c[2], 0.3).unwrap();
+        let mut collided = false;
+        for _ in 0..200 {
+            let before = s;
+            let r = nav.step(&mut s, Action::MoveForward);
+            let (dx, dy) = (s.x - before.x, s.y - before.y);
+            if dx.abs() + dy.abs() > 1e-6 {
+                assert!((dy.atan2(dx) - 0.3).abs() < 1e-3, "direction changed");
+            }
+            if r.collided {
+                collided = true;
+                assert!(nav.step(&mut s.clone(), Action::MoveForward).displacement < 0.01);
+                break;
+            }
+        }
+        assert!(collided);
+    }
+
+    #[test]
+    fn stairs_change_floor_both_ways() {
+        let w = world();
+        let nav = &w.nav;
+        let f = &w.building.flights[0];
+        let [x0, y0, x1, y1] = f.run.world();
+        let yc = 0.5 * (y0 + y1);
+        let (start_x, yaw) = if f.ascend > 0 {
+            (x0 - 0.4, 0.0)
+        } else {
+            (x1 + 0.4, std::f32::consts::PI)
+        };
+        let mut s = nav.place(start_x, yc, f.z0, yaw).unwrap();
+        assert_eq!(s.floor, f.lower);
+        let mut saw_stairs = false;
+        for _ in 0..60 {
+            nav.step(&mut s, Action::MoveForward);
+            saw_stairs |= nav.on_stairs(&s);
+            if s.floor == f.lower + 1 {
+                break;
+            }
+        }
+        assert!(saw_stairs);
+        assert_eq!(s.floor, f.lower + 1);
+        assert!((s.z - (f.z0 + f.rise_total)).abs() < 1e-3);
+        // Turn around and walk down.
+        for _ in 0..6 {
+            nav.step(&mut s, Action::TurnLeft);
+        }
+        for _ in 0..60 {
+            nav.step(&mut s, Action::MoveForward);
+            if s.floor == f.lower && !nav.on_stairs(&s) {
+                break;
+            }
+        }
+        assert_eq!(s.floor, f.lower);
+        assert!((s.z - f.z0).abs() < 1e-3);
+    }
+
+    #[test]
+    fn integrate_rejects_bad_input_and_clamps() {
+        let w = world();
+        let nav = &w.nav;
+        let n = (0..nav.nav.len()).find(|&n| nav.nav[n]).unwrap();
+        let c = nav.center(n);
+        let mut s = nav.place(c[0], c[1], c[2], 0.0).unwrap();
+        let before = s;
+        assert_eq!(
+            nav.integrate(&mut s, f32::NAN, 0.0, 0.0, 0.02),
+            Err(MotionError::NonFinite)
+        );
+        assert_eq!(
+            nav.integrate(&mut s, 0.1, 0.0, 0.0, -1.0),
+            Err(MotionError::BadDt)
+        );
+        assert_eq!(s, before);
+        let r = nav.integrate(&mut s, 100.0, 0.0, 100.0, 0.01).unwrap();
+        assert!(r.clamped);
+        // Off-grid poses are handled without panics.
+        let mut off = AgentState {
+            x: -50.0,
+            y: 1e9,
+            ..before
+        };
+        assert!(nav.step(&mut off, Action::MoveForward).collided);
+        assert!(
+            nav.integrate(&mut off, 0.5, 0.0, 0.0, 0.1)
+                .unwrap()
+                .collided
+        );
+    }
 }

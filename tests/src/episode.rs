@@ -70,14 +70,24 @@ impl GoalEnv {
     pub fn new(world: &World, category: u8) -> GoalEnv {
         let mut vps = Vec::new();
         let mut instances = Vec::new();
-        for o in world.building.objects.iter().filter(|o| o.category == category) {
+        for o in world
+            .building
+            .objects
+            .iter()
+            .filter(|o| o.category == category)
+        {
             instances.push(o.instance);
             vps.extend(view_points(world, o));
         }
         vps.sort_unstable();
         vps.dedup();
         let field = DistanceField::compute(&world.nav, &vps);
-        GoalEnv { category, instances, view_points: vps, field }
+        GoalEnv {
+            category,
+            instances,
+            view_points: vps,
+            field,
+        }
     }
 
     pub fn dtg(&self, world: &World, s: &AgentState) -> f32 {
@@ -86,7 +96,11 @@ impl GoalEnv {
 
     /// Floors that hold a reachable view point.
     pub fn floors(&self, world: &World) -> Vec<usize> {
-        let mut f: Vec<usize> = self.view_points.iter().map(|&n| world.nav.coords(n).0).collect();
+        let mut f: Vec<usize> = self
+            .view_points
+            .iter()
+            .map(|&n| world.nav.coords(n).0)
+            .collect();
         f.sort_unstable();
         f.dedup();
         f
@@ -106,7 +120,13 @@ impl Quota {
     }
 }
 
-fn sample_building(world: &World, n: usize, set: &str, first_id: usize, quota: &mut Quota) -> Vec<Episode> {
+fn sample_building(
+    world: &World,
+    n: usize,
+    set: &str,
+    first_id: usize,
+    quota: &mut Quota,
+) -> Vec<Episode> {
     let b = &world.building;
     let nav = &world.nav;
     let mut rng = Rng::new(b.seed).fork(0xE915_0DE5);
@@ -162,7 +182,8 @@ fn sample_building(world: &World, n: usize, set: &str, first_id: usize, quota: &
                 let mut eu = f32::INFINITY;
                 for &vp in &env.view_points {
                     let q = nav.center(vp);
-                    let d = ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt();
+                    let d = ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2))
+                        .sqrt();
                     if d < eu {
                         eu = d;
                     }
@@ -179,21 +200,37 @@ fn sample_building(world: &World, n: usize, set: &str, first_id: usize, quota: &
                     let next = nav.nbr8[cur]
                         .iter()
                         .filter(|&&m| m != u32::MAX)
-                        .min_by(|a, b| env.field.t[**a as usize].total_cmp(&env.field.t[**b as usize]));
+                        .min_by(|a, b| {
+                            env.field.t[**a as usize].total_cmp(&env.field.t[**b as usize])
+                        });
                     match next {
                         Some(&m) if env.field.t[m as usize] < env.field.t[cur] => cur = m as usize,
                         _ => break,
                     }
                 }
-                let near_floor = if env.field.t[cur] <= 0.0 { nav.coords(cur).0 } else { sf };
+                let near_floor = if env.field.t[cur] <= 0.0 {
+                    nav.coords(cur).0
+                } else {
+                    sf
+                };
                 let yaw = rng.range_f32(-std::f32::consts::PI, std::f32::consts::PI);
                 let goal_floors = b.floors_of(c);
-                let split =
-                    if goal_floors.contains(&sf) { Split::SameFloor } else { Split::OtherFloor };
+                let split = if goal_floors.contains(&sf) {
+                    Split::SameFloor
+                } else {
+                    Split::OtherFloor
+                };
                 made = Some(Episode {
                     episode_id: format!("{set}/{:05}", first_id + out.len()),
                     building_seed: b.seed,
-                    start: AgentState { x: p[0], y: p[1], z: p[2], floor: sf, yaw, pitch: 0.0 },
+                    start: AgentState {
+                        x: p[0],
+                        y: p[1],
+                        z: p[2],
+                        floor: sf,
+                        yaw,
+                        pitch: 0.0,
+                    },
                     object_category: cat::name(c).to_string(),
                     category_id: c,
                     goal_instances: env.instances.clone(),
@@ -229,15 +266,29 @@ pub fn generate(name: &str, seeds: Range<u64>, per_building: usize) -> EpisodeSe
     for seed in seeds {
         let world = World::generate(seed);
         let first = episodes.len();
-        episodes.extend(sample_building(&world, per_building, name, first, &mut quota));
+        episodes.extend(sample_building(
+            &world,
+            per_building,
+            name,
+            first,
+            &mut quota,
+        ));
     }
-    EpisodeSet { name: name.to_string(), version: EPISODE_VERSION, episodes }
+    EpisodeSet {
+        name: name.to_string(),
+        version: EPISODE_VERSION,
+        episodes,
+    }
 }
 
 /// The named sets: `val-mini`, `val`, `tune` (first 40 tuning buildings) or `START..END`.
 pub fn named_set(name: &str) -> Option<EpisodeSet> {
     match name {
-        "val-mini" => Some(generate("val-mini-v1", VAL_MINI_SEEDS, VAL_MINI_PER_BUILDING)),
+        "val-mini" => Some(generate(
+            "val-mini-v1",
+            VAL_MINI_SEEDS,
+            VAL_MINI_PER_BUILDING,
+        )),
         "val" => Some(generate("val-v1", VAL_SEEDS, VAL_PER_BUILDING)),
         "tune" => Some(generate("tune-v1", 0..40, VAL_PER_BUILDING)),
         _ => {
@@ -250,7 +301,11 @@ pub fn named_set(name: &str) -> Option<EpisodeSet> {
 
 impl EpisodeSet {
     pub fn other_floor_share(&self) -> f32 {
-        let n = self.episodes.iter().filter(|e| e.split == Split::OtherFloor).count();
+        let n = self
+            .episodes
+            .iter()
+            .filter(|e| e.split == Split::OtherFloor)
+            .count();
         n as f32 / self.episodes.len().max(1) as f32
     }
 }
@@ -262,7 +317,11 @@ mod tests {
     #[test]
     fn val_mini_meets_the_spec() {
         let s = named_set("val-mini").unwrap();
-        assert!((25..=35).contains(&s.episodes.len()), "{}", s.episodes.len());
+        assert!(
+            (25..=35).contains(&s.episodes.len()),
+            "{}",
+            s.episodes.len()
+        );
         assert!(s.other_floor_share() >= 0.4, "{}", s.other_floor_share());
         for e in &s.episodes {
             assert!((1.0..=30.0).contains(&e.geodesic_distance));
@@ -271,6 +330,9 @@ mod tests {
             assert_eq!(other, e.split == Split::OtherFloor);
         }
         let again = named_set("val-mini").unwrap();
-        assert_eq!(serde_json::to_string(&s).unwrap(), serde_json::to_string(&again).unwrap());
+        assert_eq!(
+            serde_json::to_string(&s).unwrap(),
+            serde_json::to_string(&again).unwrap()
+        );
     }
 }

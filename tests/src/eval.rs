@@ -48,7 +48,14 @@ pub fn run_episode(
     let mut stopped = false;
     let mut last_collided = false;
     while steps < MAX_STEPS {
-        let ctx = StepCtx { world, episode: ep, goals, agent: &s, step: steps, last_collided };
+        let ctx = StepCtx {
+            world,
+            episode: ep,
+            goals,
+            agent: &s,
+            step: steps,
+            last_collided,
+        };
         let a = policy(&ctx);
         steps += 1;
         if a == Action::Stop {
@@ -88,7 +95,11 @@ pub fn run_episode(
 
 /// Run every episode (worlds and goal fields are built once per building and category).
 /// `make_policy` is called once per episode so policies start fresh.
-pub fn run_episodes<P, F>(episodes: &[Episode], mut make_policy: F, keep_trajectories: bool) -> EvalReport
+pub fn run_episodes<P, F>(
+    episodes: &[Episode],
+    mut make_policy: F,
+    keep_trajectories: bool,
+) -> EvalReport
 where
     F: FnMut(&Episode) -> P,
     P: FnMut(&StepCtx) -> Action,
@@ -98,21 +109,38 @@ where
     let mut cache: Option<(u64, World, Vec<GoalEnv>)> = None;
     for ep in episodes {
         if cache.as_ref().is_none_or(|c| c.0 != ep.building_seed) {
-            cache = Some((ep.building_seed, World::generate(ep.building_seed), Vec::new()));
+            cache = Some((
+                ep.building_seed,
+                World::generate(ep.building_seed),
+                Vec::new(),
+            ));
         }
         let (_, world, envs) = cache.as_mut().expect("cache set above");
         if !envs.iter().any(|g| g.category == ep.category_id) {
             envs.push(GoalEnv::new(world, ep.category_id));
         }
-        let goals = envs.iter().find(|g| g.category == ep.category_id).expect("pushed above");
+        let goals = envs
+            .iter()
+            .find(|g| g.category == ep.category_id)
+            .expect("pushed above");
         let mut policy = make_policy(ep);
         let mut traj = Vec::new();
-        let r = run_episode(world, goals, ep, &mut policy, keep_trajectories.then_some(&mut traj));
+        let r = run_episode(
+            world,
+            goals,
+            ep,
+            &mut policy,
+            keep_trajectories.then_some(&mut traj),
+        );
         results.push(r);
         if keep_trajectories {
             trajectories.push(traj);
         }
     }
     let summary = metrics::summarize(&results);
-    EvalReport { results, summary, trajectories }
+    EvalReport {
+        results,
+        summary,
+        trajectories,
+    }
 }

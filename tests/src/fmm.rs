@@ -72,7 +72,12 @@ impl DistanceField {
         let (ix, iy) = (fx.floor() as i32, fy.floor() as i32);
         let (tx, ty) = (fx - ix as f32, fy - iy as f32);
         let get = |cx: i32, cy: i32| nav.node(layer, cx, cy).map_or(f32::INFINITY, |n| self.t[n]);
-        let v = [get(ix, iy), get(ix + 1, iy), get(ix, iy + 1), get(ix + 1, iy + 1)];
+        let v = [
+            get(ix, iy),
+            get(ix + 1, iy),
+            get(ix, iy + 1),
+            get(ix + 1, iy + 1),
+        ];
         if v.iter().all(|a| a.is_finite()) {
             let top = v[0] * (1.0 - tx) + v[1] * tx;
             let bot = v[2] * (1.0 - tx) + v[3] * tx;
@@ -135,7 +140,13 @@ mod tests {
             nx: n,
             ny: n,
             floor_height: 2.7,
-            floors: vec![Floor { index: 0, z: 0.0, cells, rooms: vec![], doors: vec![] }],
+            floors: vec![Floor {
+                index: 0,
+                z: 0.0,
+                cells,
+                rooms: vec![],
+                doors: vec![],
+            }],
             flights: vec![],
             objects: vec![],
             stairwell: None,
@@ -161,5 +172,23 @@ mod tests {
             }
         }
         assert!(worst < 0.02, "worst relative error {worst}");
+    }
+}
+
+#[cfg(test)]
+mod more_tests {
+    use super::*;
+
+    #[test]
+    fn unreachable_is_infinite() {
+        let w = crate::world::World::generate(200_000);
+        let nav = &w.nav;
+        let (label, sizes) = nav.components();
+        let big = sizes.iter().enumerate().max_by_key(|p| *p.1).unwrap().0 as u32;
+        let src = (0..nav.nav.len()).find(|&n| label[n] == big).unwrap();
+        let f = DistanceField::compute(nav, &[src]);
+        for (n, (t, l)) in f.t.iter().zip(&label).enumerate() {
+            assert_eq!(t.is_finite(), *l == big, "node {n}");
+        }
     }
 }

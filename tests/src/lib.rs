@@ -25,6 +25,6 @@ pub mod viewpoints;
 
 pub use episode::{Episode, EpisodeSet, GoalEnv, Split};
 pub use eval::{run_episode, run_episodes, EvalReport, StepCtx};
-pub use metrics::{EpisodeResult, Summary, SplitSummary};
+pub use metrics::{EpisodeResult, SplitSummary, Summary};
 pub mod maps;
 pub mod png;

@@ -67,12 +67,17 @@ pub fn floor_map(
             }
         }
     }
-    let mut dot = |img: &mut Vec<u8>, x: f32, y: f32, r: i32, c: [u8; 3]| {
+    let dot = |img: &mut Vec<u8>, x: f32, y: f32, r: i32, c: [u8; 3]| {
         let (cx, cy) = crate::nav::NavGrid::cell_of(x, y);
         for dy in -r..=r {
             for dx in -r..=r {
                 let (px, py) = (cx + dx, cy + dy);
-                if dx * dx + dy * dy <= r * r && px >= 0 && py >= 0 && (px as usize) < nx && (py as usize) < ny {
+                if dx * dx + dy * dy <= r * r
+                    && px >= 0
+                    && py >= 0
+                    && (px as usize) < nx
+                    && (py as usize) < ny
+                {
                     let i = ((ny - 1 - py as usize) * nx + px as usize) * 3;
                     img[i..i + 3].copy_from_slice(&c);
                 }

@@ -81,7 +81,13 @@ pub fn summarize(results: &[EpisodeResult]) -> SplitSummary {
             spl: mean(&|r| r.spl),
             softspl: mean(&|r| r.softspl),
             // Unreachable ends would make the mean infinite; cap at the start distance.
-            dtg: mean(&|r| if r.dtg.is_finite() { r.dtg } else { r.geodesic_distance }),
+            dtg: mean(&|r| {
+                if r.dtg.is_finite() {
+                    r.dtg
+                } else {
+                    r.geodesic_distance
+                }
+            }),
         }
     };
     let all = part(&|_| true);

@@ -26,7 +26,16 @@ pub struct NavGrid {
 }
 
 /// Neighbour directions, counter-clockwise from +x: axis and diagonal alternate.
-pub const DIRS8: [(i32, i32); 8] = [(1, 0), (1, 1), (0, 1), (-1, 1), (-1, 0), (-1, -1), (0, -1), (1, -1)];
+pub const DIRS8: [(i32, i32); 8] = [
+    (1, 0),
+    (1, 1),
+    (0, 1),
+    (-1, 1),
+    (-1, 0),
+    (-1, -1),
+    (0, -1),
+    (1, -1),
+];
 
 /// Cell offsets whose square lies within the agent radius of a cell centre.
 fn stencil() -> Vec<(i32, i32)> {
@@ -109,7 +118,10 @@ impl NavGrid {
                 let (x, y) = ((c % nx) as i32, (c / nx) as i32);
                 let boundary = [(1, 0), (-1, 0), (0, 1), (0, -1)].iter().any(|&(dx, dy)| {
                     let (a, b2) = (x + dx, y + dy);
-                    a >= 0 && b2 >= 0 && (a as usize) < nx && (b2 as usize) < ny
+                    a >= 0
+                        && b2 >= 0
+                        && (a as usize) < nx
+                        && (b2 as usize) < ny
                         && !unsup[b2 as usize * nx + a as usize]
                 });
                 if !boundary {
@@ -147,6 +159,13 @@ impl NavGrid {
                 let mut a = [u32::MAX; 8];
                 if g.nav[n] {
                     for (k, &(dx, dy)) in DIRS8.iter().enumerate() {
+                        // No corner cutting: diagonals need both axis neighbours.
+                        let diag_ok = dx == 0
+                            || dy == 0
+                            || (g.neighbor(n, dx, 0).is_some() && g.neighbor(n, 0, dy).is_some());
+                        if !diag_ok {
+                            continue;
+                        }
                         if let Some(m) = g.neighbor(n, dx, dy) {
                             a[k] = m as u32;
                         }
@@ -194,7 +213,11 @@ impl NavGrid {
     /// Cell centre of a node, world metres.
     pub fn center(&self, n: usize) -> [f32; 3] {
         let (_, x, y) = self.coords(n);
-        [(x as f32 + 0.5) * CELL, (y as f32 + 0.5) * CELL, self.walk[n]]
+        [
+            (x as f32 + 0.5) * CELL,
+            (y as f32 + 0.5) * CELL,
+            self.walk[n],
+        ]
     }
 
     pub fn cell_of(x: f32, y: f32) -> (i32, i32) {

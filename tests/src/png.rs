@@ -7,11 +7,17 @@ fn crc32(data: &[u8]) -> u32 {
     for (i, t) in table.iter_mut().enumerate() {
         let mut c = i as u32;
         for _ in 0..8 {
-            c = if c & 1 != 0 { 0xEDB8_8320 ^ (c >> 1) } else { c >> 1 };
+            c = if c & 1 != 0 {
+                0xEDB8_8320 ^ (c >> 1)
+            } else {
+                c >> 1
+            };
         }
         *t = c;
     }
-    !data.iter().fold(!0u32, |c, &b| table[((c ^ b as u32) & 0xff) as usize] ^ (c >> 8))
+    !data.iter().fold(!0u32, |c, &b| {
+        table[((c ^ b as u32) & 0xff) as usize] ^ (c >> 8)
+    })
 }
 
 fn adler32(data: &[u8]) -> u32 {
@@ -62,7 +68,13 @@ pub fn encode(width: usize, height: usize, channels: usize, pixels: &[u8]) -> Ve
     out
 }
 
-pub fn write(path: &std::path::Path, width: usize, height: usize, channels: usize, pixels: &[u8]) -> std::io::Result<()> {
+pub fn write(
+    path: &std::path::Path,
+    width: usize,
+    height: usize,
+    channels: usize,
+    pixels: &[u8],
+) -> std::io::Result<()> {
     std::fs::File::create(path)?.write_all(&encode(width, height, channels, pixels))
 }
 

@@ -13,7 +13,11 @@ fn after_turn_and_move(ctx: &StepCtx, k: usize, from: &AgentState) -> (AgentStat
     s.yaw += k as f32 * 30f32.to_radians();
     let r = ctx.world.nav.step(&mut s, Action::MoveForward);
     let moved = r.displacement > 0.02;
-    let d = if moved { ctx.goals.dtg(ctx.world, &s) } else { f32::INFINITY };
+    let d = if moved {
+        ctx.goals.dtg(ctx.world, &s)
+    } else {
+        f32::INFINITY
+    };
     (s, d)
 }
 
@@ -35,7 +39,15 @@ pub fn oracle(ctx: &StepCtx) -> Action {
         return Action::Stop;
     }
     // Prefer fewer turns on ties: 0, 1, 11, 2, 10, ...
-    let order: Vec<usize> = (0..TURNS).map(|i| if i % 2 == 1 { i.div_ceil(2) } else { (TURNS - i / 2) % TURNS }).collect();
+    let order: Vec<usize> = (0..TURNS)
+        .map(|i| {
+            if i % 2 == 1 {
+                i.div_ceil(2)
+            } else {
+                (TURNS - i / 2) % TURNS
+            }
+        })
+        .collect();
     let mut best = (f32::INFINITY, 0usize);
     for &k in &order {
         let (_, d) = after_turn_and_move(ctx, k, s);
@@ -82,5 +94,48 @@ pub fn random(seed: u64) -> impl FnMut(&StepCtx) -> Action {
 
 /// A stable per-episode seed for stochastic policies.
 pub fn episode_seed(episode_id: &str) -> u64 {
-    episode_id.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ b as u64).wrapping_mul(0x100_0000_01b3))
+    episode_id.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
+        (h ^ b as u64).wrapping_mul(0x100_0000_01b3)
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::episode::named_set;
+    use crate::eval::run_episodes;
+
+    #[test]
+    fn oracle_and_random_on_val_mini() {
+        let set = named_set("val-mini").unwrap();
+        let o = run_episodes(&set.episodes, |_| oracle, false);
+        assert!(o.summary.sr >= 0.95, "oracle SR {:?}", o.summary);
+        assert!(o.summary.other_floor.sr >= 0.95);
+        assert!(o
+            .results
+            .iter()
+            .filter(|r| r.split == crate::Split::OtherFloor)
+            .all(|r| r.floor_changes >= 1));
+        let r = run_episodes(
+            &set.episodes,
+            |e| random(episode_seed(&e.episode_id)),
+            false,
+        );
+        assert!(r.summary.sr <= 0.1, "random SR {:?}", r.summary);
+        // Bit-for-bit determinism.
+        let again = run_episodes(
+            &set.episodes,
+            |e| random(episode_seed(&e.episode_id)),
+            false,
+        );
+        assert_eq!(
+            serde_json::to_string(&r).unwrap(),
+            serde_json::to_string(&again).unwrap()
+        );
+        let o2 = run_episodes(&set.episodes, |_| oracle, false);
+        assert_eq!(
+            serde_json::to_string(&o).unwrap(),
+            serde_json::to_string(&o2).unwrap()
+        );
+    }
 }

@@ -90,7 +90,12 @@ impl Scene {
         let mut mats = vec![
             structure(cat::FLOOR, cat::WALL, cat::CEILING, cat::FLOOR),
             structure(cat::WALL, cat::WALL, cat::WALL, cat::WALL),
-            structure(cat::DOOR_FRAME, cat::DOOR_FRAME, cat::DOOR_FRAME, cat::DOOR_FRAME),
+            structure(
+                cat::DOOR_FRAME,
+                cat::DOOR_FRAME,
+                cat::DOOR_FRAME,
+                cat::DOOR_FRAME,
+            ),
             structure(cat::STAIRS, cat::STAIRS, cat::STAIRS, cat::STAIRS),
             structure(cat::CEILING, cat::WALL, cat::CEILING, cat::CEILING),
         ];
@@ -126,19 +131,43 @@ impl Scene {
                     let ceil = b.ceiling_z(f.index);
                     let code = f.cells[ci];
                     if code != C_HOLE {
-                        tmp.push(Span { lo: z - SLAB, hi: z, mat: MAT_SLAB });
+                        tmp.push(Span {
+                            lo: z - SLAB,
+                            hi: z,
+                            mat: MAT_SLAB,
+                        });
                     }
                     match code {
-                        C_WALL => tmp.push(Span { lo: z, hi: ceil, mat: MAT_WALL }),
+                        C_WALL => tmp.push(Span {
+                            lo: z,
+                            hi: ceil,
+                            mat: MAT_WALL,
+                        }),
                         C_JAMB => {
-                            tmp.push(Span { lo: z, hi: z + DOOR_HEIGHT, mat: MAT_DOOR });
-                            tmp.push(Span { lo: z + DOOR_HEIGHT, hi: ceil, mat: MAT_WALL });
+                            tmp.push(Span {
+                                lo: z,
+                                hi: z + DOOR_HEIGHT,
+                                mat: MAT_DOOR,
+                            });
+                            tmp.push(Span {
+                                lo: z + DOOR_HEIGHT,
+                                hi: ceil,
+                                mat: MAT_WALL,
+                            });
                         }
-                        C_DOOR => tmp.push(Span { lo: z + DOOR_HEIGHT, hi: ceil, mat: MAT_DOOR }),
+                        C_DOOR => tmp.push(Span {
+                            lo: z + DOOR_HEIGHT,
+                            hi: ceil,
+                            mat: MAT_DOOR,
+                        }),
                         C_STAIR => {
                             if let Some(fl) = b.flight_at(f.index, x as i32, y as i32) {
                                 let top = fl.step_top((x as f32 + 0.5) * CELL);
-                                tmp.push(Span { lo: z, hi: top, mat: MAT_STAIRS });
+                                tmp.push(Span {
+                                    lo: z,
+                                    hi: top,
+                                    mat: MAT_STAIRS,
+                                });
                             }
                         }
                         _ => {}
@@ -146,19 +175,33 @@ impl Scene {
                     for &oi in &obj_at[ci] {
                         let o = &b.objects[oi as usize];
                         if o.floor == f.index {
-                            tmp.push(Span { lo: o.z0, hi: o.z1, mat: MAT_OBJECTS + oi });
+                            tmp.push(Span {
+                                lo: o.z0,
+                                hi: o.z1,
+                                mat: MAT_OBJECTS + oi,
+                            });
                         }
                     }
                 }
                 let top = b.floors.len() as f32 * hf;
-                tmp.push(Span { lo: top - SLAB, hi: top, mat: MAT_ROOF });
+                tmp.push(Span {
+                    lo: top - SLAB,
+                    hi: top,
+                    mat: MAT_ROOF,
+                });
                 tmp.sort_by(|a, b| a.lo.total_cmp(&b.lo));
                 starts.push(spans.len() as u32);
                 spans.extend_from_slice(&tmp);
             }
         }
         starts.push(spans.len() as u32);
-        Scene { nx, ny, starts, spans, mats }
+        Scene {
+            nx,
+            ny,
+            starts,
+            spans,
+            mats,
+        }
     }
 
     #[inline]

@@ -45,7 +45,9 @@ pub fn view_points(world: &World, o: &Object) -> Vec<usize> {
     let mut out = Vec::new();
     for y in o.rect.y0 - r..o.rect.y1 + r {
         for x in o.rect.x0 - r..o.rect.x1 + r {
-            let Some(n) = nav.node(o.floor, x, y) else { continue };
+            let Some(n) = nav.node(o.floor, x, y) else {
+                continue;
+            };
             if !nav.nav[n] {
                 continue;
             }

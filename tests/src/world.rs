@@ -18,7 +18,9 @@ impl World {
     pub fn generate(seed: u64) -> World {
         let mut fallback = None;
         for attempt in 0..MAX_ATTEMPTS {
-            let Some(b) = building::generate(seed, attempt) else { continue };
+            let Some(b) = building::generate(seed, attempt) else {
+                continue;
+            };
             let nav = NavGrid::build(&b);
             if connected(&b, &nav) {
                 return World::from_parts(b, nav);
@@ -29,7 +31,9 @@ impl World {
         }
         let (b, nav) = fallback.unwrap_or_else(|| {
             // Unreachable in practice; a one-floor box keeps the API total.
-            let b = (0..).find_map(|a| building::generate(seed.wrapping_add(a), 0)).expect("layout");
+            let b = (0..)
+                .find_map(|a| building::generate(seed.wrapping_add(a), 0))
+                .expect("layout");
             let nav = NavGrid::build(&b);
             (b, nav)
         });
@@ -38,7 +42,11 @@ impl World {
 
     pub fn from_parts(building: Building, nav: NavGrid) -> World {
         let scene = Scene::build(&building);
-        World { building, scene, nav }
+        World {
+            building,
+            scene,
+            nav,
+        }
     }
 }
 
@@ -46,7 +54,9 @@ impl World {
 fn connected(b: &Building, nav: &NavGrid) -> bool {
     let (label, sizes) = nav.components();
     let total: usize = sizes.iter().sum();
-    let Some((big, &size)) = sizes.iter().enumerate().max_by_key(|p| *p.1) else { return false };
+    let Some((big, &size)) = sizes.iter().enumerate().max_by_key(|p| *p.1) else {
+        return false;
+    };
     if (size as f32) < 0.9 * total as f32 {
         return false;
     }

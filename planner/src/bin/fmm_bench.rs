@@ -1,1 +1,174 @@
-fn main() {}
+//! Side-by-side FMM benchmark: ours vs scikit-fmm (order 2) on the grids `fmm_bench.py dump`
+//! writes, in one run, with the accuracy from `fmm_bench.py compare`.
+//!
+//! cargo run --release -p mfnp-planner --bin fmm_bench -- [--sizes 480,960,2400] [--runs N]
+//!     [--dir /tmp/mfnp_fmm_bench] [--anchor /work/shared/bench]
+
+use mfnp_planner::fmm::{FastMarcher, SolveOptions};
+use mfnp_planner::fmm_cli::{load_dump, time_solves, write_f32};
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitCode};
+
+struct Args {
+    sizes: String,
+    runs: usize,
+    dir: PathBuf,
+    anchor: PathBuf,
+}
+
+fn parse() -> Result<Args, String> {
+    let mut a = Args {
+        sizes: "480,960,2400".into(),
+        runs: 0,
+        dir: PathBuf::from("/tmp/mfnp_fmm_bench"),
+        anchor: PathBuf::from("/work/shared/bench"),
+    };
+    let mut it = std::env::args().skip(1);
+    while let Some(k) = it.next() {
+        let v = it.next().ok_or(format!("{k} needs a value"))?;
+        match k.as_str() {
+            "--sizes" => a.sizes = v,
+            "--runs" => a.runs = v.parse().map_err(|_| format!("bad --runs {v}"))?,
+            "--dir" => a.dir = v.into(),
+            "--anchor" => a.anchor = v.into(),
+            _ => return Err(format!("unknown argument {k}")),
+        }
+    }
+    Ok(a)
+}
+
+/// Run an anchor subcommand through its venv wrapper; stdout on success.
+fn anchor(a: &Args, args: &[&str]) -> Result<String, String> {
+    let out = Command::new("bash")
+        .arg(a.anchor.join("run.sh"))
+        .arg("fmm_bench.py")
+        .args(args)
+        .output()
+        .map_err(|e| format!("cannot run the anchor: {e}"))?;
+    if !out.status.success() {
+        return Err(format!(
+            "anchor {args:?} failed: {}",
+            String::from_utf8_lossy(&out.stderr)
+        ));
+    }
+    Ok(String::from_utf8_lossy(&out.stdout).into_owned())
+}
+
+fn default_runs(n: usize) -> usize {
+    match n {
+        0..=480 => 21,
+        481..=960 => 11,
+        _ => 5,
+    }
+}
+
+fn run() -> Result<(), String> {
+    let a = parse()?;
+    std::fs::create_dir_all(&a.dir).map_err(|e| e.to_string())?;
+    let sizes: Vec<usize> = a
+        .sizes
+        .split(',')
+        .filter_map(|s| s.trim().parse().ok())
+        .collect();
+    let names: Vec<String> = sizes
+        .iter()
+        .flat_map(|n| ["free", "obst"].map(|k| format!("{k}_{n}")))
+        .collect();
+    let dir = a.dir.to_string_lossy().into_owned();
+    if names
+        .iter()
+        .any(|n| !a.dir.join(format!("{n}.json")).exists())
+    {
+        eprintln!("# dumping grids into {dir} (first run creates the anchor venv)");
+        anchor(&a, &["dump", "--out", &dir, "--sizes", &a.sizes])?;
+    }
+    eprintln!("# timing scikit-fmm (order 2)");
+    let json = a.dir.join("skfmm_bench.json");
+    let js = json.to_string_lossy().into_owned();
+    let runs = a.runs.to_string();
+    let mut bargs = vec!["bench", "--sizes", &a.sizes, "--orders", "2", "--json", &js];
+    if a.runs > 0 {
+        bargs.extend(["--runs", &runs]);
+    }
+    anchor(&a, &bargs)?;
+    let text = std::fs::read_to_string(&json).map_err(|e| e.to_string())?;
+    let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| e.to_string())?;
+    let rows = v["rows"].as_array().cloned().unwrap_or_default();
+    let sk = |name: &str, kind: &str| {
+        rows.iter()
+            .find(|r| r["grid"] == name && r["order"] == 2)
+            .and_then(|r| r["skfmm_distance"][kind]["median_ms"].as_f64())
+            .unwrap_or(f64::NAN)
+    };
+    println!(
+        "{:<10} {:>6} {:>10} {:>10} {:>12} {:>12} {:>8} {:>9} {:>10}",
+        "grid",
+        "runs",
+        "ours med",
+        "ours min",
+        "skfmm wall",
+        "skfmm cpu",
+        "ratio",
+        "max err",
+        "mean err"
+    );
+    let mut fm = FastMarcher::new();
+    for name in &names {
+        let header = a.dir.join(format!("{name}.json"));
+        let g = load_dump(&header).map_err(|e| e.0)?;
+        let runs = if a.runs > 0 {
+            a.runs
+        } else {
+            default_runs(g.rows.max(g.cols))
+        };
+        let opts = SolveOptions::default();
+        let t = time_solves(&mut fm, &g, &opts, runs).map_err(|e| e.0)?;
+        let mut field = vec![0f32; g.rows * g.cols];
+        fm.write_field(&mut field, f32::NAN)
+            .map_err(|e| e.to_string())?;
+        let cand = a.dir.join(format!("{name}.ours.f32"));
+        write_f32(&cand, &field).map_err(|e| e.0)?;
+        let cmp = anchor(
+            &a,
+            &[
+                "compare",
+                "--header",
+                &header.to_string_lossy(),
+                "--candidate",
+                &cand.to_string_lossy(),
+            ],
+        )?;
+        let c: serde_json::Value = serde_json::from_str(&cmp).map_err(|e| e.to_string())?;
+        let (wall, cpu) = (sk(name, "wall"), sk(name, "cpu"));
+        println!(
+            "{:<10} {:>6} {:>10.2} {:>10.2} {:>12.2} {:>12.2} {:>7.1}x {:>9.4} {:>10.5}",
+            name,
+            runs,
+            t.median_ms,
+            t.min_ms,
+            wall,
+            cpu,
+            cpu / t.median_ms,
+            c["max_abs_err"].as_f64().unwrap_or(f64::NAN),
+            c["mean_abs_err"].as_f64().unwrap_or(f64::NAN),
+        );
+    }
+    println!(
+        "# ms are medians over runs; ratio = scikit-fmm cpu median / ours wall median (one thread)"
+    );
+    println!(
+        "# errors vs scikit-fmm order 2 on reachable cells, in cells; files in {}",
+        Path::new(&dir).display()
+    );
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    match run() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("fmm_bench: {e}");
+            ExitCode::from(2)
+        }
+    }
+}

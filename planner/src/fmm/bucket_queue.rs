@@ -50,10 +50,6 @@ fn pack(v: f32, item: u32) -> u64 {
 }
 
 impl BucketQueue {
-    pub fn new() -> Self {
-        Self::default()
-    }
-
     /// Empty the queue, keeping allocations.
     pub fn clear(&mut self) {
         for b in &mut self.ring {
@@ -62,10 +58,6 @@ impl BucketQueue {
         self.small.clear();
         self.cur = 0;
         self.in_ring = 0;
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.small.is_empty() && self.in_ring == 0
     }
 
     /// Insert `item` with key `v`. `old` is its previous tentative key (+inf if none): when it
@@ -140,7 +132,7 @@ mod tests {
     #[test]
     fn exact_order() {
         let keys = [3.0f32, 1.0, 1.01, 0.0, 7.25, 1.005];
-        let mut q = BucketQueue::new();
+        let mut q = BucketQueue::default();
         for (i, &k) in keys.iter().enumerate() {
             q.push(k, i as u32, f32::INFINITY);
         }

@@ -5,9 +5,9 @@ use super::bucket_queue::BucketQueue;
 use super::stencil::{frozen_value, is_frozen, update, INF};
 use super::{FmmError, Order, SolveOptions, SolveStats, Sources};
 
-/// Three pad cells on each side: neighbours (pad included) are updated without a state check
-/// and the second-order stencil reads two cells beyond them.
-const PAD: usize = 3;
+/// Two pad cells on each side: the second-order stencil of an interior cell reads two cells
+/// away, and pad cells are never solved (they read as blocked).
+const PAD: usize = 2;
 
 /// Fast marching solver (Sethian) for unit speed on a 4-connected grid, dx = 1 cell.
 #[derive(Debug, Default)]
@@ -52,7 +52,10 @@ impl FastMarcher {
     pub fn write_field(&self, out: &mut [f32], unreachable: f32) -> Result<(), FmmError> {
         let n = self.rows * self.cols;
         if out.len() != n {
-            return Err(FmmError::SizeMismatch { expected: n, got: out.len() });
+            return Err(FmmError::SizeMismatch {
+                expected: n,
+                got: out.len(),
+            });
         }
         for r in 0..self.rows {
             let base = self.pidx(r, 0);
@@ -107,7 +110,10 @@ impl FastMarcher {
         match sources {
             Sources::Mask(mask) => {
                 if mask.len() != rows * cols {
-                    return Err(FmmError::SizeMismatch { expected: rows * cols, got: mask.len() });
+                    return Err(FmmError::SizeMismatch {
+                        expected: rows * cols,
+                        got: mask.len(),
+                    });
                 }
                 for (i, &v) in mask.iter().enumerate() {
                     if v > 0 {
@@ -132,7 +138,10 @@ impl FastMarcher {
     /// Size the state and mark free (far) and blocked cells; nothing is frozen yet.
     fn prepare(&mut self, free: &[u8], rows: usize, cols: usize) -> Result<(), FmmError> {
         if free.len() != rows * cols {
-            return Err(FmmError::SizeMismatch { expected: rows * cols, got: free.len() });
+            return Err(FmmError::SizeMismatch {
+                expected: rows * cols,
+                got: free.len(),
+            });
         }
         let pw = cols + 2 * PAD;
         let total = (rows + 2 * PAD).checked_mul(pw).ok_or(FmmError::TooLarge)?;
@@ -166,14 +175,21 @@ impl FastMarcher {
     /// Recompute a non-final, non-blocked neighbour (sign bit set) and keep the smaller value.
     #[inline(always)]
     fn relax(&mut self, n: usize, second: bool, pushes: &mut usize) {
-        let x = self.d[n];
-        if x.is_sign_negative() {
+        if self.d[n].is_sign_negative() {
             let t = update(&self.d, n, self.pw, second);
-            if t < -x {
-                self.d[n] = -t;
-                self.queue.push(t, n as u32, -x);
-                *pushes += 1;
-            }
+            self.offer(n, t, pushes);
+        }
+    }
+
+    /// Keep `t` if it improves cell `n`; the encoding makes `t < -x` false for frozen
+    /// (x >= 0) and blocked (x = +inf) cells.
+    #[inline(always)]
+    fn offer(&mut self, n: usize, t: f32, pushes: &mut usize) {
+        let x = self.d[n];
+        if t < -x {
+            self.d[n] = -t;
+            self.queue.push(t, n as u32, -x);
+            *pushes += 1;
         }
     }
 
@@ -201,7 +217,10 @@ impl FastMarcher {
             }
         });
         let pw = self.pw;
-        let mut stats = SolveStats { sources: seeded, ..SolveStats::default() };
+        let mut stats = SolveStats {
+            sources: seeded,
+            ..SolveStats::default()
+        };
         let mut pushes = seeded;
         loop {
             let d = &self.d;
@@ -209,7 +228,9 @@ impl FastMarcher {
                 let x = d[i as usize];
                 x.is_sign_negative().then_some(-x)
             };
-            let Some((v, p)) = self.queue.pop(live) else { break };
+            let Some((v, p)) = self.queue.pop(live) else {
+                break;
+            };
             let p = p as usize;
             let x = self.d[p];
             if !x.is_sign_negative() || -x != v {
@@ -225,6 +246,8 @@ impl FastMarcher {
                 stats.reached_target = true;
                 break;
             }
+            // (Branch-free variants that always solve all four neighbours, scalar or as a 4-lane
+            // batch, measured 1.5-2x slower: skipping frozen/blocked neighbours wins.)
             self.relax(p - 1, second, &mut pushes);
             self.relax(p + 1, second, &mut pushes);
             self.relax(p - pw, second, &mut pushes);

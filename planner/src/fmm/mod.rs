@@ -4,12 +4,11 @@
 //! upwind stencil where available (scikit-fmm's default `order=2`), first order elsewhere.
 //! Unreachable cells are +inf internally; `write_field` can map them to NaN.
 
-mod marcher;
 mod bucket_queue;
+mod marcher;
 mod stencil;
 
 pub use marcher::FastMarcher;
-
 
 /// Stencil order.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -57,7 +56,11 @@ pub struct SolveOptions {
 
 impl Default for SolveOptions {
     fn default() -> Self {
-        Self { order: Order::Second, max_distance: f32::INFINITY, stop_at: None }
+        Self {
+            order: Order::Second,
+            max_distance: f32::INFINITY,
+            stop_at: None,
+        }
     }
 }
 
@@ -84,7 +87,10 @@ impl std::fmt::Display for FmmError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             FmmError::SizeMismatch { expected, got } => {
-                write!(f, "grid size mismatch: expected {expected} cells, got {got}")
+                write!(
+                    f,
+                    "grid size mismatch: expected {expected} cells, got {got}"
+                )
             }
             FmmError::SourceOutOfRange { row, col } => {
                 write!(f, "source cell ({row}, {col}) is outside the grid")

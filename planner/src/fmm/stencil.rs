@@ -6,7 +6,7 @@
 //! - narrow band / far cell: the tentative distance negated (far = -inf, a source = -0.0);
 //! - obstacle or pad: +inf.
 //!
-//! Pads are three cells wide (see `marcher`), so no stencil read needs a bounds check.
+//! Pads are two cells wide (see `marcher`), so no stencil read needs a bounds check.
 //! (A fully branch-free variant measured ~1.7x slower here: it always pays for the sqrt.)
 
 pub const INF: f32 = f32::INFINITY;
@@ -40,14 +40,24 @@ struct Term {
 fn axis_term(d: &[f32], p: usize, s: usize, second: bool) -> Term {
     let a = frozen_value(d[p - s]);
     let b = frozen_value(d[p + s]);
-    let (v1, v2) = if a <= b { (a, d[p - 2 * s]) } else { (b, d[p + 2 * s]) };
+    let (v1, v2) = if a <= b {
+        (a, d[p - 2 * s])
+    } else {
+        (b, d[p + 2 * s])
+    };
     let v2 = frozen_value(v2);
     if second && v2 <= v1 && v1 < INF {
         // (4 v1 - v2) / 3 written as an offset from v1 so f32 rounding stays unbiased far
         // from the source.
-        Term { alpha: 2.25, centre: v1 + (v1 - v2) * (1.0 / 3.0) }
+        Term {
+            alpha: 2.25,
+            centre: v1 + (v1 - v2) * (1.0 / 3.0),
+        }
     } else {
-        Term { alpha: 1.0, centre: v1 }
+        Term {
+            alpha: 1.0,
+            centre: v1,
+        }
     }
 }
 
@@ -87,7 +97,10 @@ mod tests {
 
     #[allow(non_snake_case)]
     fn T1(c: f32) -> Term {
-        Term { alpha: 1.0, centre: c }
+        Term {
+            alpha: 1.0,
+            centre: c,
+        }
     }
 
     #[test]
@@ -101,7 +114,13 @@ mod tests {
         assert_eq!(solve(T1(0.0), T1(1.2)), 1.0);
         assert_eq!(solve(T1(3.0), T1(INF)), 4.0);
         assert_eq!(solve(T1(INF), T1(INF)), INF);
-        let t = solve(Term { alpha: 2.25, centre: 3.0 }, T1(INF));
+        let t = solve(
+            Term {
+                alpha: 2.25,
+                centre: 3.0,
+            },
+            T1(INF),
+        );
         assert!((t - (3.0 + 2.0 / 3.0)).abs() < 1e-6);
     }
 }

@@ -60,7 +60,11 @@ pub fn assign_kinds(rooms: &mut [Room], floor: usize, nfloors: usize, rng: &mut 
         if !rng.chance(p) {
             continue;
         }
-        let i = if small { free.pop() } else { Some(free.remove(0)) };
+        let i = if small {
+            free.pop()
+        } else {
+            Some(free.remove(0))
+        };
         if let Some(i) = i {
             rooms[i].kind = kind;
         }

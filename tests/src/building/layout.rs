@@ -146,7 +146,11 @@ pub fn layout_floor(plan: &Plan, k: usize, rng: &mut Rng) -> Option<FloorLayout>
         fill(&s, C_FREE, &mut cells);
         for (i, lane) in plan.lanes.iter().enumerate() {
             if i + 1 < plan.lanes.len() {
-                fill(&IRect::new(lane.x0, lane.y1, lane.x1, lane.y1 + WALL_CELLS), C_WALL, &mut cells);
+                fill(
+                    &IRect::new(lane.x0, lane.y1, lane.x1, lane.y1 + WALL_CELLS),
+                    C_WALL,
+                    &mut cells,
+                );
             }
         }
         for f in &plan.flights {
@@ -161,9 +165,15 @@ pub fn layout_floor(plan: &Plan, k: usize, rng: &mut Rng) -> Option<FloorLayout>
         fill(d, C_DOOR, &mut cells);
         // Jambs: the wall cells just beyond both ends of the gap.
         let jambs = if d.w() == WALL_CELLS {
-            [IRect::new(d.x0, d.y0 - 1, d.x1, d.y0), IRect::new(d.x0, d.y1, d.x1, d.y1 + 1)]
+            [
+                IRect::new(d.x0, d.y0 - 1, d.x1, d.y0),
+                IRect::new(d.x0, d.y1, d.x1, d.y1 + 1),
+            ]
         } else {
-            [IRect::new(d.x0 - 1, d.y0, d.x0, d.y1), IRect::new(d.x1, d.y0, d.x1 + 1, d.y1)]
+            [
+                IRect::new(d.x0 - 1, d.y0, d.x0, d.y1),
+                IRect::new(d.x1, d.y0, d.x1 + 1, d.y1),
+            ]
         };
         for j in &jambs {
             for y in j.y0..j.y1 {
@@ -176,10 +186,22 @@ pub fn layout_floor(plan: &Plan, k: usize, rng: &mut Rng) -> Option<FloorLayout>
             }
         }
     }
-    let mut rooms: Vec<Room> =
-        rects.iter().map(|&rect| Room { rect, kind: RoomKind::Hallway }).collect();
+    let mut rooms: Vec<Room> = rects
+        .iter()
+        .map(|&rect| Room {
+            rect,
+            kind: RoomKind::Hallway,
+        })
+        .collect();
     if let Some(s) = plan.stairwell {
-        rooms.push(Room { rect: s, kind: RoomKind::Stairwell });
+        rooms.push(Room {
+            rect: s,
+            kind: RoomKind::Stairwell,
+        });
     }
-    Some(FloorLayout { cells, rooms, doors })
+    Some(FloorLayout {
+        cells,
+        rooms,
+        doors,
+    })
 }

@@ -21,7 +21,13 @@ pub fn generate(seed: u64, attempt: u32) -> Option<Building> {
         let lay = (0..40).find_map(|_| layout::layout_floor(&plan, k, &mut frng))?;
         let mut rooms = lay.rooms;
         kinds::assign_kinds(&mut rooms, k, plan.nfloors, &mut frng);
-        floors.push(Floor { index: k, z: plan.z(k), cells: lay.cells, rooms, doors: lay.doors });
+        floors.push(Floor {
+            index: k,
+            z: plan.z(k),
+            cells: lay.cells,
+            rooms,
+            doors: lay.doors,
+        });
     }
     let mut objects = Vec::new();
     let mut orng = rng.fork(999);
@@ -48,13 +54,23 @@ mod tests {
     #[test]
     fn stairs_meet_the_spec() {
         for seed in 0..40 {
-            let Some(b) = (0..10).find_map(|a| generate(seed, a)) else { panic!("seed {seed}") };
+            let Some(b) = (0..10).find_map(|a| generate(seed, a)) else {
+                panic!("seed {seed}")
+            };
             assert!((1..=3).contains(&b.floors.len()));
             assert!((2.5..=3.0).contains(&b.floor_height));
             assert_eq!(b.flights.len(), b.floors.len() - 1);
             for f in &b.flights {
-                assert!((0.15..=0.19).contains(&f.riser_height()), "{}", f.riser_height());
-                assert!((0.25..=0.31).contains(&f.tread_depth()), "{}", f.tread_depth());
+                assert!(
+                    (0.15..=0.19).contains(&f.riser_height()),
+                    "{}",
+                    f.riser_height()
+                );
+                assert!(
+                    (0.25..=0.31).contains(&f.tread_depth()),
+                    "{}",
+                    f.tread_depth()
+                );
                 assert!(f.run.h() as f32 * CELL >= 0.9);
                 // Well through the upper slab, stair on the lower floor.
                 let (x, y) = (f.run.x0 + 2, f.run.y0 + 2);

@@ -32,7 +32,12 @@ struct Spec {
 }
 
 const fn s(category: u8, p: f32, max_count: i32, place: Place) -> Spec {
-    Spec { category, p, max_count, place }
+    Spec {
+        category,
+        p,
+        max_count,
+        place,
+    }
 }
 
 fn specs(kind: RoomKind) -> Vec<Spec> {
@@ -160,7 +165,11 @@ fn try_wall(ctx: &Ctx, w: i32, d: i32, z0: f32, z1: f32, rng: &mut Rng) -> Optio
     let r = ctx.room;
     for _ in 0..24 {
         let side = rng.index(4);
-        let (lo, hi, across) = if side < 2 { (r.x0, r.x1 - w, r.h()) } else { (r.y0, r.y1 - w, r.w()) };
+        let (lo, hi, across) = if side < 2 {
+            (r.x0, r.x1 - w, r.h())
+        } else {
+            (r.y0, r.y1 - w, r.w())
+        };
         // Leave at least 1.0 m of floor in front of deep furniture.
         if hi < lo || across - d < 20 {
             continue;
@@ -202,11 +211,23 @@ pub fn furnish(
 ) {
     let zones: Vec<IRect> = doors.iter().map(|d| d.grow(16)).collect();
     for (ri, room) in rooms.iter().enumerate() {
-        let mut ctx = Ctx { room: room.rect, zones: &zones, placed: Vec::new() };
+        let mut ctx = Ctx {
+            room: room.rect,
+            zones: &zones,
+            placed: Vec::new(),
+        };
         let mut push = |ctx: &mut Ctx, category: u8, rect: IRect, z0: f32, z1: f32| {
             ctx.placed.push((rect, z0, z1));
             let instance = out.len() as u16 + 1;
-            out.push(Object { instance, category, floor, room: ri, rect, z0, z1 });
+            out.push(Object {
+                instance,
+                category,
+                floor,
+                room: ri,
+                rect,
+                z0,
+                z1,
+            });
         };
         for spec in &specs(room.kind) {
             for n in 0..spec.max_count {

@@ -41,7 +41,11 @@ impl Plan {
         let land = rng.range_i32(26, 32);
         let nlanes = nfloors as i32 - 1;
         let wc = rng.range_i32(22, 28);
-        let ws = if nlanes > 0 { nlanes * wc + (nlanes - 1) * 2 } else { 0 };
+        let ws = if nlanes > 0 {
+            nlanes * wc + (nlanes - 1) * 2
+        } else {
+            0
+        };
         let ls = 2 * land + run_cells;
         let nx = rng.range_i32(200.max(ls + 8), 300.max(ls + 60));
         let ny = rng.range_i32(170, 240);

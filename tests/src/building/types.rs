@@ -124,7 +124,11 @@ impl Flight {
     /// Progress 0..1 along the run at world x (clamped).
     pub fn progress(&self, x: f32) -> f32 {
         let [x0, _, x1, _] = self.run.world();
-        let t = if self.ascend > 0 { (x - x0) / (x1 - x0) } else { (x1 - x) / (x1 - x0) };
+        let t = if self.ascend > 0 {
+            (x - x0) / (x1 - x0)
+        } else {
+            (x1 - x) / (x1 - x0)
+        };
         t.clamp(0.0, 1.0)
     }
     /// Walkable (navmesh-like ramp) height at world x.
@@ -196,11 +200,15 @@ impl Building {
         if x < 0 || y < 0 || x as usize >= self.nx || y as usize >= self.ny {
             return C_OUT;
         }
-        self.floors.get(floor).map_or(C_OUT, |f| f.cells[y as usize * self.nx + x as usize])
+        self.floors
+            .get(floor)
+            .map_or(C_OUT, |f| f.cells[y as usize * self.nx + x as usize])
     }
     /// The flight whose run covers cell (x, y), searched among flights with the given lower floor.
     pub fn flight_at(&self, lower: usize, x: i32, y: i32) -> Option<&Flight> {
-        self.flights.iter().find(|f| f.lower == lower && f.run.contains(x, y))
+        self.flights
+            .iter()
+            .find(|f| f.lower == lower && f.run.contains(x, y))
     }
     pub fn width_m(&self) -> f32 {
         self.nx as f32 * CELL
@@ -214,8 +222,12 @@ impl Building {
     }
     /// Floors on which an object category occurs.
     pub fn floors_of(&self, category: u8) -> Vec<usize> {
-        let mut v: Vec<usize> =
-            self.objects.iter().filter(|o| o.category == category).map(|o| o.floor).collect();
+        let mut v: Vec<usize> = self
+            .objects
+            .iter()
+            .filter(|o| o.category == category)
+            .map(|o| o.floor)
+            .collect();
         v.sort_unstable();
         v.dedup();
         v

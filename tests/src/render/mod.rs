@@ -81,7 +81,9 @@ impl Renderer {
         }
         let (w, h) = (intr.width as usize, intr.height as usize);
         let f = intr.focal_px();
-        let col_x = (0..w).map(|u| (u as f32 + 0.5 - w as f32 * 0.5) / f).collect();
+        let col_x = (0..w)
+            .map(|u| (u as f32 + 0.5 - w as f32 * 0.5) / f)
+            .collect();
         Ok(Renderer {
             intr,
             f,
@@ -106,6 +108,16 @@ impl Renderer {
         pose: &CameraPose,
         out: &mut FrameMut<'_>,
     ) -> Result<(), RenderError> {
+        self.render_impl(scene, pose, out, false)
+    }
+
+    fn render_impl(
+        &mut self,
+        scene: &Scene,
+        pose: &CameraPose,
+        out: &mut FrameMut<'_>,
+        reference: bool,
+    ) -> Result<(), RenderError> {
         let (w, h) = (self.intr.width as usize, self.intr.height as usize);
         let n = w * h;
         if out.rgb.len() != 3 * n
@@ -127,7 +139,7 @@ impl Renderer {
         let (mut m_hi, mut m_lo) = (f32::NEG_INFINITY, f32::INFINITY);
         for v in 0..h {
             let yc = (v as f32 + 0.5 - h as f32 * 0.5) / self.f;
-            let d = cp + yc * sp;
+            let d = if reference { 0.0 } else { cp + yc * sp };
             self.row_d[v] = d;
             if d >= D_MIN {
                 let m = (sp - yc * cp) / d;
@@ -153,7 +165,13 @@ impl Renderer {
                 let hx = fwd[0] + k * right[0];
                 let hy = fwd[1] + k * right[1];
                 self.plane_start.push(self.segs.len() as u32);
-                self.march(scene, [pose.x, pose.y, pose.z], [hx, hy], m_lo - pad, m_hi + pad);
+                self.march(
+                    scene,
+                    [pose.x, pose.y, pose.z],
+                    [hx, hy],
+                    m_lo - pad,
+                    m_hi + pad,
+                );
                 let s = self.plane_start[j] as usize;
                 self.segs[s..].sort_unstable_by(|a, b| a.m0.total_cmp(&b.m0));
             }
@@ -168,8 +186,8 @@ impl Renderer {
                 let xc = self.col_x[u];
                 let hit = if d >= D_MIN {
                     let j = (((xc / d - kmin) / dk).round().max(0.0) as usize).min(nplanes - 1);
-                    let segs = &self.segs
-                        [self.plane_start[j] as usize..self.plane_start[j + 1] as usize];
+                    let segs =
+                        &self.segs[self.plane_start[j] as usize..self.plane_start[j + 1] as usize];
                     let i = segs.partition_point(|s| s.m1 <= m);
                     segs.get(i).filter(|s| s.m0 <= m).map(|s| {
                         let lambda = if s.face < 2 { s.val } else { s.val / m };
@@ -179,11 +197,7 @@ impl Renderer {
                     // Direction of this pixel's ray in the world; t along it is z-depth.
                     let fw = cp + yc * sp;
                     let up = sp - yc * cp;
-                    let dir = [
-                        fw * fwd[0] + xc * right[0],
-                        fw * fwd[1] + xc * right[1],
-                        up,
-                    ];
+                    let dir = [fw * fwd[0] + xc * right[0], fw * fwd[1] + xc * right[1], up];
                     trace::trace(scene, [pose.x, pose.y, pose.z], dir, LAMBDA_MAX)
                         .map(|t| (t.t, t.mat, t.face))
                 };
@@ -225,6 +239,20 @@ impl Renderer {
         Ok(())
     }
 
+    /// Reference renderer: one exact 3-D trace per pixel (slow; for tests and cross-checks).
+    pub fn render_reference(
+        &mut self,
+        scene: &Scene,
+        pose: &CameraPose,
+        out: &mut FrameMut<'_>,
+    ) -> Result<(), RenderError> {
+        let saved = self.intr;
+        // Force the per-pixel path by pretending every row is near-vertical.
+        let r = self.render_impl(scene, pose, out, true);
+        self.intr = saved;
+        r
+    }
+
     /// March one vertical plane (horizontal direction `hd`, not normalised: parameter lambda
     /// advances the forward camera component by lambda), emitting slope segments.
     fn march(&mut self, scene: &Scene, o: [f32; 3], hd: [f32; 2], m_lo: f32, m_hi: f32) {
@@ -232,7 +260,9 @@ impl Renderer {
         self.open.push((m_lo, m_hi));
         let g = [o[0] / CELL, o[1] / CELL];
         let u = [hd[0] / CELL, hd[1] / CELL];
-        let Some((t_in, t_out)) = clip_grid(g, u, scene.nx, scene.ny) else { return };
+        let Some((t_in, t_out)) = clip_grid(g, u, scene.nx, scene.ny) else {
+            return;
+        };
         let t_end = t_out.min(LAMBDA_MAX);
         let mut l0 = t_in;
         let p = [g[0] + u[0] * l0, g[1] + u[1] * l0];
@@ -240,8 +270,16 @@ impl Renderer {
         let mut iy = (p[1].floor() as i64).clamp(0, scene.ny as i64 - 1);
         let sx: i64 = if u[0] > 0.0 { 1 } else { -1 };
         let sy: i64 = if u[1] > 0.0 { 1 } else { -1 };
-        let dtx = if u[0].abs() > 1e-12 { 1.0 / u[0].abs() } else { f32::INFINITY };
-        let dty = if u[1].abs() > 1e-12 { 1.0 / u[1].abs() } else { f32::INFINITY };
+        let dtx = if u[0].abs() > 1e-12 {
+            1.0 / u[0].abs()
+        } else {
+            f32::INFINITY
+        };
+        let dty = if u[1].abs() > 1e-12 {
+            1.0 / u[1].abs()
+        } else {
+            f32::INFINITY
+        };
         let next = |i: i64, s: i64, gi: f32, ui: f32| -> f32 {
             if ui.abs() <= 1e-12 {
                 f32::INFINITY
@@ -255,7 +293,12 @@ impl Renderer {
         let cz = o[2];
         loop {
             let l1 = tx.min(ty).min(t_end);
-            let spans = scene.cell_spans(ix as usize, iy as usize);
+            // Zero-length visits (the ray starting on a cell boundary) would divide by zero.
+            let spans = if l1 > l0 {
+                scene.cell_spans(ix as usize, iy as usize)
+            } else {
+                &[]
+            };
             let (omin, omax) = (self.open[0].0, self.open[self.open.len() - 1].1);
             let near = l0 > 1e-4;
             if near {
@@ -324,7 +367,13 @@ impl Renderer {
                 continue;
             }
             let (x0, x1) = (p.max(o0), q.min(o1));
-            self.segs.push(Seg { m0: x0, m1: x1, val, mat, face });
+            self.segs.push(Seg {
+                m0: x0,
+                m1: x1,
+                val,
+                mat,
+                face,
+            });
             if x0 > o0 {
                 self.open2.push((o0, x0));
             }
@@ -364,6 +413,83 @@ impl FrameBuf {
             depth: &mut self.depth,
             category: &mut self.category,
             instance: &mut self.instance,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::world::World;
+
+    /// The fast plane renderer agrees with exact per-pixel tracing.
+    #[test]
+    fn matches_reference() {
+        let world = World::generate(200_000);
+        let intr = Intrinsics::new(160, 120, 79.0);
+        let mut r = Renderer::new(intr).unwrap();
+        let (mut a, mut b) = (FrameBuf::new(&intr), FrameBuf::new(&intr));
+        let nav = &world.nav;
+        let mut rng = crate::rng::Rng::new(3);
+        let mut checked = 0;
+        while checked < 12 {
+            let n = rng.index(nav.nav.len());
+            if !nav.nav[n] {
+                continue;
+            }
+            let mut c = nav.center(n);
+            if checked % 2 == 0 {
+                // Cameras exactly on cell boundaries once hit a divide-by-zero.
+                c[0] = (c[0] * 20.0).round() / 20.0;
+                c[1] = (c[1] * 20.0).round() / 20.0;
+            }
+            for pitch in [0.0f32, -30.0, 30.0, 60.0] {
+                let pose = CameraPose {
+                    x: c[0],
+                    y: c[1],
+                    z: c[2] + 0.88,
+                    yaw: rng.range_f32(-3.1, 3.1),
+                    pitch: pitch.to_radians(),
+                };
+                r.render(&world.scene, &pose, &mut a.as_mut()).unwrap();
+                r.render_reference(&world.scene, &pose, &mut b.as_mut())
+                    .unwrap();
+                let same = a
+                    .instance
+                    .iter()
+                    .zip(&b.instance)
+                    .filter(|(x, y)| x == y)
+                    .count();
+                let same_c = a
+                    .category
+                    .iter()
+                    .zip(&b.category)
+                    .filter(|(x, y)| x == y)
+                    .count();
+                let depth_ok = a
+                    .depth
+                    .iter()
+                    .zip(&b.depth)
+                    .filter(|(x, y)| (**x - **y).abs() < 0.05 + 0.02 * **y)
+                    .count();
+                let n = a.instance.len() as f32;
+                assert!(
+                    same_c as f32 > 0.97 * n,
+                    "category agreement {} at pitch {pitch}",
+                    same_c as f32 / n
+                );
+                assert!(
+                    same as f32 > 0.97 * n,
+                    "instance agreement {}",
+                    same as f32 / n
+                );
+                assert!(
+                    depth_ok as f32 > 0.95 * n,
+                    "depth agreement {} at pitch {pitch}",
+                    depth_ok as f32 / n
+                );
+            }
+            checked += 1;
         }
     }
 }

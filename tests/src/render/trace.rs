@@ -42,8 +42,16 @@ pub fn trace(scene: &Scene, o: [f32; 3], d: [f32; 3], t_max: f32) -> Option<Hit>
     let mut iy = (p[1].floor() as i64).clamp(0, scene.ny as i64 - 1);
     let sx: i64 = if u[0] > 0.0 { 1 } else { -1 };
     let sy: i64 = if u[1] > 0.0 { 1 } else { -1 };
-    let dtx = if u[0].abs() > 1e-12 { 1.0 / u[0].abs() } else { f32::INFINITY };
-    let dty = if u[1].abs() > 1e-12 { 1.0 / u[1].abs() } else { f32::INFINITY };
+    let dtx = if u[0].abs() > 1e-12 {
+        1.0 / u[0].abs()
+    } else {
+        f32::INFINITY
+    };
+    let dty = if u[1].abs() > 1e-12 {
+        1.0 / u[1].abs()
+    } else {
+        f32::INFINITY
+    };
     let next = |i: i64, s: i64, gi: f32, ui: f32| -> f32 {
         if ui.abs() <= 1e-12 {
             f32::INFINITY
@@ -62,11 +70,23 @@ pub fn trace(scene: &Scene, o: [f32; 3], d: [f32; 3], t_max: f32) -> Option<Hit>
         let mut best: Option<Hit> = None;
         for s in scene.cell_spans(ix as usize, iy as usize) {
             let h = if z0 >= s.lo && z0 <= s.hi {
-                Some(Hit { t: t0, mat: s.mat, face })
+                Some(Hit {
+                    t: t0,
+                    mat: s.mat,
+                    face,
+                })
             } else if d[2] < 0.0 && z0 > s.hi && z1 <= s.hi {
-                Some(Hit { t: (s.hi - o[2]) / d[2], mat: s.mat, face: 2 })
+                Some(Hit {
+                    t: (s.hi - o[2]) / d[2],
+                    mat: s.mat,
+                    face: 2,
+                })
             } else if d[2] > 0.0 && z0 < s.lo && z1 >= s.lo {
-                Some(Hit { t: (s.lo - o[2]) / d[2], mat: s.mat, face: 3 })
+                Some(Hit {
+                    t: (s.lo - o[2]) / d[2],
+                    mat: s.mat,
+                    face: 3,
+                })
             } else {
                 None
             };

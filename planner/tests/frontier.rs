@@ -1,0 +1,119 @@
+//! Frontier extraction on a hand-made map.
+
+use mfnp_planner::frontier::{frontier_candidates, FrontierParams, FrontierScratch};
+
+const N: usize = 40;
+
+/// Explored square rows/cols 10..=29; right column is a wall; two obstacle blocks cut the top
+/// and left edges; one isolated explored cell at (35, 35).
+fn hand_map() -> (Vec<u8>, Vec<u8>) {
+    let mut obstacle = vec![0u8; N * N];
+    let mut explored = vec![0u8; N * N];
+    for r in 10..=29 {
+        for c in 10..=29 {
+            explored[r * N + c] = 200;
+        }
+        obstacle[r * N + 29] = 255;
+    }
+    for r in 10..=11 {
+        for c in 18..=21 {
+            obstacle[r * N + c] = 255;
+        }
+    }
+    for r in 18..=21 {
+        for c in 10..=11 {
+            obstacle[r * N + c] = 255;
+        }
+    }
+    explored[35 * N + 35] = 200;
+    (obstacle, explored)
+}
+
+#[test]
+fn components_sizes_and_points_on_frontier() {
+    let (obstacle, explored) = hand_map();
+    let params = FrontierParams {
+        obstacle_radius: 1,
+        min_size: 3,
+        alpha: 1.0,
+        ..Default::default()
+    };
+    let mut s = FrontierScratch::default();
+    let res = frontier_candidates(&obstacle, &explored, N, N, (20, 20), &params, &mut s).unwrap();
+    assert_eq!(res.components, 4);
+    assert_eq!(res.dropped_small, 1, "the isolated cell");
+    assert_eq!(res.candidates.len(), 3);
+    let mut sizes: Vec<usize> = res.candidates.iter().map(|c| c.size_cells).collect();
+    sizes.sort();
+    // top-right run 23..=27 (5); top-left L 7+7-1 (13); bottom-left L 7+18-1 (24).
+    assert_eq!(sizes, vec![5, 13, 24]);
+    // The first labelled component (top-left, label 1) is a candidate (anchor skipped it).
+    assert!(res
+        .candidates
+        .iter()
+        .any(|c| c.label == 1 && c.size_cells == 13));
+    for c in &res.candidates {
+        let i = c.row * N + c.col;
+        assert_eq!(
+            s.frontier[i], 1,
+            "representative ({}, {}) must be on the frontier",
+            c.row, c.col
+        );
+        assert_eq!(s.labels[i], c.label);
+        assert!(c.distance_m > 0.0 && c.distance_m.is_finite());
+        assert!((c.score - (c.size_cells as f32 - params.alpha * c.distance_m)).abs() < 1e-4);
+    }
+    // The L-shaped component's centroid is off the frontier; its representative is not.
+    let l = res.candidates.iter().find(|c| c.size_cells == 13).unwrap();
+    let (cr, cc) = (l.centroid.0.round() as usize, l.centroid.1.round() as usize);
+    assert_eq!(s.frontier[cr * N + cc], 0);
+    // Sorted by score, best first.
+    assert!(res.candidates.windows(2).all(|w| w[0].score >= w[1].score));
+    // No frontier next to the right wall (inflated obstacle).
+    assert!((0..N).all(|r| s.frontier[r * N + 28] == 0 && s.frontier[r * N + 29] == 0));
+}
+
+#[test]
+fn alpha_trades_size_against_distance() {
+    let (obstacle, explored) = hand_map();
+    let mut s = FrontierScratch::default();
+    // Agent next to the small top-right run: with a large alpha the nearest wins.
+    let agent = (12, 25);
+    let near = FrontierParams {
+        obstacle_radius: 1,
+        min_size: 3,
+        alpha: 100.0,
+        ..Default::default()
+    };
+    let r = frontier_candidates(&obstacle, &explored, N, N, agent, &near, &mut s).unwrap();
+    assert_eq!(r.candidates[0].size_cells, 5);
+    let big = FrontierParams { alpha: 0.0, ..near };
+    let r = frontier_candidates(&obstacle, &explored, N, N, agent, &big, &mut s).unwrap();
+    assert_eq!(r.candidates[0].size_cells, 24);
+    let top1 = FrontierParams {
+        max_candidates: 1,
+        ..big
+    };
+    assert_eq!(
+        frontier_candidates(&obstacle, &explored, N, N, agent, &top1, &mut s)
+            .unwrap()
+            .candidates
+            .len(),
+        1
+    );
+}
+
+#[test]
+fn thresholds_and_bad_input() {
+    let (obstacle, explored) = hand_map();
+    let mut s = FrontierScratch::default();
+    // Threshold above the explored value: nothing explored, no frontier.
+    let p = FrontierParams {
+        threshold: 250,
+        ..Default::default()
+    };
+    let r = frontier_candidates(&obstacle, &explored, N, N, (20, 20), &p, &mut s).unwrap();
+    assert_eq!(r.frontier_cells, 0);
+    assert!(frontier_candidates(&obstacle[..10], &explored, N, N, (20, 20), &p, &mut s).is_err());
+    assert!(frontier_candidates(&obstacle, &explored, N, N, (40, 0), &p, &mut s).is_err());
+}

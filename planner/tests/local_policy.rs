@@ -1,0 +1,408 @@
+//! Local policy in simulation: the discrete Habitat-style agent reaches goals in generated
+//! maps, and neither policy commands motion into an inflated obstacle.
+
+mod common;
+
+use common::{random_boxes, Lcg};
+use mfnp_planner::collision::{CollisionHandler, CollisionParams};
+use mfnp_planner::fmm::{FastMarcher, SolveOptions, Sources};
+use mfnp_planner::inflate::{build_traversible, Inflater, TraversibleParams};
+use mfnp_planner::local_policy::{
+    segment_clear, velocity_command, wrap, Action, DiscreteParams, DiscretePolicy, Pose2,
+    PursuitParams, VelocityLimits,
+};
+
+const ROWS: usize = 100;
+const COLS: usize = 100;
+
+/// Raw-obstacle collision: move in 0.25-cell sub-steps, stop before the first obstacle cell.
+fn sim_forward(free: &[u8], pose: Pose2, step: f32) -> Pose2 {
+    let (s, c) = pose.heading.sin_cos();
+    let mut p = pose;
+    for k in 1..=(step / 0.25) as usize {
+        let (x, y) = (pose.x + 0.25 * k as f32 * c, pose.y + 0.25 * k as f32 * s);
+        let (r, cc) = (y.floor() as isize, x.floor() as isize);
+        if r < 0
+            || cc < 0
+            || r as usize >= ROWS
+            || cc as usize >= COLS
+            || free[r as usize * COLS + cc as usize] == 0
+        {
+            break;
+        }
+        p.x = x;
+        p.y = y;
+    }
+    p
+}
+
+struct World {
+    free: Vec<u8>,
+    obstacle: Vec<u8>,
+}
+
+fn world(seed: u64) -> World {
+    let mut rng = Lcg(seed);
+    let free = random_boxes(ROWS, COLS, 18, 4, 16, &mut rng);
+    let obstacle = free.iter().map(|&f| (f == 0) as u8).collect();
+    World { free, obstacle }
+}
+
+/// Free cells with clearance (not in the inflated map) reachable from each other.
+fn pick_pair(w: &World, trav: &[u8], rng: &mut Lcg) -> Option<((usize, usize), (usize, usize))> {
+    let mut fm = FastMarcher::new();
+    for _ in 0..200 {
+        let a = rng.range(0, ROWS * COLS);
+        let b = rng.range(0, ROWS * COLS);
+        if trav[a] == 0 || trav[b] == 0 || w.free[a] == 0 {
+            continue;
+        }
+        let (ar, ac, br, bc) = (a / COLS, a % COLS, b / COLS, b % COLS);
+        let d2 = (ar as f32 - br as f32).powi(2) + (ac as f32 - bc as f32).powi(2);
+        if d2 < 30.0 * 30.0 {
+            continue;
+        }
+        fm.solve(
+            trav,
+            ROWS,
+            COLS,
+            Sources::Cells(&[(br, bc)]),
+            &SolveOptions::default(),
+        )
+        .ok()?;
+        if fm.distance(ar as isize, ac as isize).is_finite() {
+            return Some(((ar, ac), (br, bc)));
+        }
+    }
+    None
+}
+
+#[test]
+fn discrete_agent_reaches_goals_in_generated_maps() {
+    let tp = TraversibleParams {
+        inflate_radius: 2,
+        ..Default::default()
+    };
+    let goal_radius = 2usize;
+    let (mut episodes, mut successes) = (0, 0);
+    let mut inflater = Inflater::new();
+    let mut fm = FastMarcher::new();
+    for seed in 0..30u64 {
+        let w = world(seed + 100);
+        let mut rng = Lcg(seed);
+        let mut blocked = vec![0u8; ROWS * COLS];
+        let mut trav = vec![0u8; ROWS * COLS];
+        build_traversible(
+            &mut inflater,
+            &w.obstacle,
+            None,
+            ROWS,
+            COLS,
+            None,
+            &tp,
+            &mut blocked,
+            &mut trav,
+        )
+        .unwrap();
+        let Some((start, goal)) = pick_pair(&w, &trav, &mut rng) else {
+            continue;
+        };
+        episodes += 1;
+        let mut goal_mask = vec![0u8; ROWS * COLS];
+        goal_mask[goal.0 * COLS + goal.1] = 1;
+        let mut goal_big = vec![0u8; ROWS * COLS];
+        inflater
+            .dilate(&goal_mask, ROWS, COLS, goal_radius, 0, &mut goal_big)
+            .unwrap();
+        let mut collision = vec![0u8; ROWS * COLS];
+        let mut handler = CollisionHandler::new(CollisionParams::default());
+        let mut policy = DiscretePolicy::new(DiscreteParams::default());
+        let heading = (rng.range(0, 12) as f32 * 30f32).to_radians();
+        let mut pose = Pose2 {
+            x: start.1 as f32 + 0.5,
+            y: start.0 as f32 + 0.5,
+            heading,
+        };
+        for _step in 0..500 {
+            let cell = pose.cell();
+            let agent = Some((cell.0 as usize, cell.1 as usize));
+            build_traversible(
+                &mut inflater,
+                &w.obstacle,
+                Some(&collision),
+                ROWS,
+                COLS,
+                agent,
+                &tp,
+                &mut blocked,
+                &mut trav,
+            )
+            .unwrap();
+            fm.solve(
+                &trav,
+                ROWS,
+                COLS,
+                Sources::Mask(&goal_big),
+                &SolveOptions::default(),
+            )
+            .unwrap();
+            let dec = policy.act(&fm, &trav, pose, true);
+            let action = handler.override_action().unwrap_or(dec.action);
+            if action == Action::MoveForward
+                && handler.consecutive() == 0
+                && dec.action == Action::MoveForward
+            {
+                // The policy itself never sends the agent into an inflated cell.
+                let (s, c) = pose.heading.sin_cos();
+                assert!(segment_clear(
+                    &trav,
+                    ROWS,
+                    COLS,
+                    pose.x,
+                    pose.y,
+                    pose.x + 5.0 * c,
+                    pose.y + 5.0 * s
+                ));
+            }
+            match action {
+                Action::Stop => {
+                    let d = ((pose.y - goal.0 as f32 - 0.5).powi(2)
+                        + (pose.x - goal.1 as f32 - 0.5).powi(2))
+                    .sqrt();
+                    if d <= 5.0 + goal_radius as f32 + 1.5 {
+                        successes += 1;
+                    }
+                    break;
+                }
+                Action::MoveForward => {
+                    let next = sim_forward(&w.free, pose, 5.0);
+                    handler
+                        .after_forward(pose, next, &mut collision, ROWS, COLS)
+                        .unwrap();
+                    pose = next;
+                }
+                Action::TurnLeft => pose.heading = wrap(pose.heading + 30f32.to_radians()),
+                Action::TurnRight => pose.heading = wrap(pose.heading - 30f32.to_radians()),
+                Action::LookUp | Action::LookDown => unreachable!("planner keeps the camera level"),
+            }
+            if handler.is_stuck() {
+                break;
+            }
+        }
+    }
+    eprintln!("discrete agent: {successes}/{episodes} episodes reached the goal");
+    assert!(episodes >= 20, "only {episodes} episodes generated");
+    let rate = successes as f32 / episodes as f32;
+    assert!(rate >= 0.85, "success {successes}/{episodes}");
+}
+
+#[test]
+fn no_motion_into_inflated_obstacles() {
+    let tp = TraversibleParams {
+        inflate_radius: 3,
+        ..Default::default()
+    };
+    let mut inflater = Inflater::new();
+    let mut fm = FastMarcher::new();
+    let mut rng = Lcg(99);
+    let (mut forwards, mut moves) = (0, 0);
+    for seed in 0..10u64 {
+        let w = world(seed + 500);
+        let mut blocked = vec![0u8; ROWS * COLS];
+        let mut trav = vec![0u8; ROWS * COLS];
+        build_traversible(
+            &mut inflater,
+            &w.obstacle,
+            None,
+            ROWS,
+            COLS,
+            None,
+            &tp,
+            &mut blocked,
+            &mut trav,
+        )
+        .unwrap();
+        let Some((_, goal)) = pick_pair(&w, &trav, &mut rng) else {
+            continue;
+        };
+        fm.solve(
+            &trav,
+            ROWS,
+            COLS,
+            Sources::Cells(&[goal]),
+            &SolveOptions::default(),
+        )
+        .unwrap();
+        for _ in 0..300 {
+            let i = rng.range(0, ROWS * COLS);
+            if w.free[i] == 0 {
+                continue;
+            }
+            let pose = Pose2 {
+                x: (i % COLS) as f32 + rng.range(0, 100) as f32 / 100.0,
+                y: (i / COLS) as f32 + rng.range(0, 100) as f32 / 100.0,
+                heading: rng.range(0, 360) as f32 * std::f32::consts::PI / 180.0,
+            };
+            let mut policy = DiscretePolicy::default();
+            if policy.act(&fm, &trav, pose, true).action == Action::MoveForward {
+                forwards += 1;
+                let (s, c) = pose.heading.sin_cos();
+                assert!(segment_clear(
+                    &trav,
+                    ROWS,
+                    COLS,
+                    pose.x,
+                    pose.y,
+                    pose.x + 5.0 * c,
+                    pose.y + 5.0 * s
+                ));
+            }
+            for limits in [VelocityLimits::TROT, VelocityLimits::STAIRS] {
+                let p = PursuitParams::default();
+                let cmd = velocity_command(&fm, &trav, pose, &limits, &p);
+                assert!(cmd.vx >= limits.vx_min && cmd.vx <= limits.vx_max);
+                assert!(cmd.vy.abs() <= limits.vy_max && cmd.yaw_rate.abs() <= limits.yaw_rate_max);
+                if cmd.vx != 0.0 || cmd.vy != 0.0 {
+                    moves += 1;
+                    let (s, c) = pose.heading.sin_cos();
+                    let k = p.safety_horizon_s / p.cell_size_m;
+                    let (dx, dy) = ((cmd.vx * c - cmd.vy * s) * k, (cmd.vx * s + cmd.vy * c) * k);
+                    assert!(segment_clear(
+                        &trav,
+                        ROWS,
+                        COLS,
+                        pose.x,
+                        pose.y,
+                        pose.x + dx,
+                        pose.y + dy
+                    ));
+                }
+            }
+        }
+    }
+    assert!(
+        forwards > 50 && moves > 50,
+        "forwards {forwards}, moves {moves}"
+    );
+}
+
+#[test]
+fn wall_ahead_means_no_translation() {
+    // Agent at x = 50 facing +x, wall at column 53, goal behind the wall (gap far away).
+    let mut obstacle = vec![0u8; ROWS * COLS];
+    for r in 0..90 {
+        obstacle[r * COLS + 53] = 1;
+    }
+    let tp = TraversibleParams {
+        inflate_radius: 2,
+        agent_clear_radius: 0,
+        ..Default::default()
+    };
+    let mut inflater = Inflater::new();
+    let (mut blocked, mut trav) = (vec![0u8; ROWS * COLS], vec![0u8; ROWS * COLS]);
+    build_traversible(
+        &mut inflater,
+        &obstacle,
+        None,
+        ROWS,
+        COLS,
+        None,
+        &tp,
+        &mut blocked,
+        &mut trav,
+    )
+    .unwrap();
+    let mut fm = FastMarcher::new();
+    fm.solve(
+        &trav,
+        ROWS,
+        COLS,
+        Sources::Cells(&[(50, 60)]),
+        &SolveOptions::default(),
+    )
+    .unwrap();
+    let pose = Pose2 {
+        x: 50.5,
+        y: 50.5,
+        heading: 0.0,
+    };
+    let dec = DiscretePolicy::default().act(&fm, &trav, pose, true);
+    assert_ne!(dec.action, Action::MoveForward);
+    let cmd = velocity_command(
+        &fm,
+        &trav,
+        pose,
+        &VelocityLimits::TROT,
+        &PursuitParams::default(),
+    );
+    assert_eq!((cmd.vx, cmd.vy), (0.0, 0.0));
+}
+
+#[test]
+fn continuous_command_slows_and_stops_near_goal() {
+    let trav = vec![1u8; ROWS * COLS];
+    let mut fm = FastMarcher::new();
+    fm.solve(
+        &trav,
+        ROWS,
+        COLS,
+        Sources::Cells(&[(50, 80)]),
+        &SolveOptions::default(),
+    )
+    .unwrap();
+    let p = PursuitParams::default();
+    let far = velocity_command(
+        &fm,
+        &trav,
+        Pose2 {
+            x: 20.5,
+            y: 50.5,
+            heading: 0.0,
+        },
+        &VelocityLimits::TROT,
+        &p,
+    );
+    let near = velocity_command(
+        &fm,
+        &trav,
+        Pose2 {
+            x: 72.5,
+            y: 50.5,
+            heading: 0.0,
+        },
+        &VelocityLimits::TROT,
+        &p,
+    );
+    let at = velocity_command(
+        &fm,
+        &trav,
+        Pose2 {
+            x: 78.5,
+            y: 50.5,
+            heading: 0.0,
+        },
+        &VelocityLimits::TROT,
+        &p,
+    );
+    assert!(
+        (far.vx - 1.5).abs() < 1e-3,
+        "full trot speed far away: {}",
+        far.vx
+    );
+    assert!(near.vx > 0.0 && near.vx < far.vx);
+    assert!(at.reached && at.vx == 0.0);
+    // Facing away: rotate in place.
+    let back = velocity_command(
+        &fm,
+        &trav,
+        Pose2 {
+            x: 20.5,
+            y: 50.5,
+            heading: 3.0,
+        },
+        &VelocityLimits::STAIRS,
+        &p,
+    );
+    assert_eq!(back.vx, 0.0);
+    assert!(back.yaw_rate.abs() > 0.0 && back.yaw_rate.abs() <= 0.7);
+}
