@@ -18,6 +18,7 @@ pub mod growth;
 pub mod inter_floor;
 pub mod llm;
 pub mod prior;
+pub mod process;
 pub mod stair_policy;
 pub mod target;
 

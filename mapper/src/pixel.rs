@@ -29,22 +29,32 @@ pub(crate) fn first_phase(
 }
 
 /// 2 = AVX-512 (32 vector registers: the loop does not spill), 1 = AVX2 + FMA, 0 = baseline.
+/// `MFNP_MAPPER_SIMD=0|1|2` caps the level (to compare or to rule a path out).
 #[cfg(target_arch = "x86_64")]
 fn simd_level() -> u8 {
     use std::sync::OnceLock;
     static LEVEL: OnceLock<u8> = OnceLock::new();
     *LEVEL.get_or_init(|| {
-        let avx2 = is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma");
-        let avx512 = avx2
-            && is_x86_feature_detected!("avx512f")
-            && is_x86_feature_detected!("avx512bw")
-            && is_x86_feature_detected!("avx512vl");
-        if avx512 {
-            2
-        } else {
-            avx2 as u8
-        }
+        let cap = std::env::var("MFNP_MAPPER_SIMD")
+            .ok()
+            .and_then(|v| v.parse::<u8>().ok())
+            .unwrap_or(2);
+        detected_level().min(cap)
     })
+}
+
+#[cfg(target_arch = "x86_64")]
+fn detected_level() -> u8 {
+    let avx2 = is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma");
+    let avx512 = avx2
+        && is_x86_feature_detected!("avx512f")
+        && is_x86_feature_detected!("avx512bw")
+        && is_x86_feature_detected!("avx512vl");
+    if avx512 {
+        2
+    } else {
+        avx2 as u8
+    }
 }
 
 #[cfg(target_arch = "x86_64")]

@@ -1,12 +1,14 @@
 //! Per-intrinsics ray tables and the per-frame factors derived from them.
 //!
-//! A camera-frame point is `d * (xu[u], yv[v], 1)` (camera.rs). With pitch `p` and yaw `y`
-//! (pose.rs), per unit depth: forward-horizontal `a[v] = cos p - yv sin p`,
-//! up `b[v] = sin p + yv cos p`, left `-xu[u]`. So a world offset is
-//! `d * (a[v] cos y + xu[u] sin y, a[v] sin y - xu[u] cos y, b[v])`: one row factor plus one
-//! column factor, multiplied by the depth. Everything per frame is O(W + H).
+//! A camera-frame point is `d * (xu[u], yv[v], 1)` (camera.rs). The camera has no roll, so its
+//! rotation (pose.rs, taken from `CameraPose::rotate_to_world` itself so the conventions cannot
+//! drift apart) splits per unit depth into a row part, forward-horizontal `a[v]` and up `b[v]`
+//! from `(0, yv, 1)`, and a column part, left `l[u]` from `(xu, 0, 0)`. A world offset is then
+//! `d * (a cos y - l sin y, a sin y + l cos y, b)`: one row factor plus one column factor,
+//! multiplied by the depth. Everything per frame is O(W + H).
 
 use mfnp_shared::camera::Intrinsics;
+use mfnp_shared::pose::CameraPose;
 
 /// Number of bearing bins for free-space carving (uniform in tan(bearing)).
 pub const BEARING_BINS: usize = 1024;
@@ -26,7 +28,7 @@ pub(crate) struct FrameFactors {
     /// Per column: cell-unit world x/y offset per metre of depth (lateral part).
     pub col_x: Vec<f32>,
     pub col_y: Vec<f32>,
-    /// Per column: `xu^2` (for the horizontal range test) and `-xu * bin_scale`.
+    /// Per column: `l^2` (for the horizontal range test) and `l * bin_scale` (bin = tan(bearing)).
     pub col_xu2: Vec<f32>,
     pub col_bin: Vec<f32>,
     /// Per row: forward part of the cell offsets, forward/up per depth, `1/a` (0 if the row does
@@ -66,7 +68,6 @@ impl Projector {
 
     /// Fills `f` for a camera orientation; `inv_res` converts metres to cells.
     pub(crate) fn factors(&self, yaw: f32, pitch: f32, inv_res: f32, f: &mut FrameFactors) {
-        let (sp, cp) = pitch.sin_cos();
         let (sy, cy) = yaw.sin_cos();
         let fill = |v: &mut Vec<f32>, n: usize| {
             v.clear();
@@ -86,11 +87,16 @@ impl Projector {
         for v in [&mut f.col_x, &mut f.col_y, &mut f.col_xu2, &mut f.col_bin] {
             fill(v, w);
         }
+        // body frame (forward, left, up) = world frame of a camera at yaw 0
+        let body = CameraPose {
+            pitch,
+            ..CameraPose::default()
+        };
         let mut a_min = f32::INFINITY;
         for (v, &yv) in self.yv.iter().enumerate() {
-            let a = cp - yv * sp;
+            let [a, _, b] = body.rotate_to_world([0.0, yv, 1.0]);
             f.row_a[v] = a;
-            f.row_b[v] = sp + yv * cp;
+            f.row_b[v] = b;
             f.row_a2[v] = a * a;
             f.row_x[v] = a * cy * inv_res;
             f.row_y[v] = a * sy * inv_res;
@@ -99,21 +105,58 @@ impl Projector {
                 a_min = a_min.min(a);
             }
         }
-        let xu_max = self.xu.iter().fold(0.0f32, |m, x| m.max(x.abs()));
+        let left = |xu: f32| body.rotate_to_world([xu, 0.0, 0.0])[1];
+        let l_max = self.xu.iter().fold(0.0f32, |m, &x| m.max(left(x).abs()));
         // tiny margin so the extreme pixel centres stay inside the last bin
         f.t_max = if a_min.is_finite() {
-            xu_max / a_min * 1.001 + 1e-6
+            l_max / a_min * 1.001 + 1e-6
         } else {
             1.0
         };
         f.bin_scale = BEARING_BINS as f32 / (2.0 * f.t_max);
         f.bin_offset = f.t_max * f.bin_scale;
-        f.col_bin_max = xu_max * f.bin_scale;
+        f.col_bin_max = l_max * f.bin_scale;
         for (u, &xu) in self.xu.iter().enumerate() {
-            f.col_x[u] = xu * sy * inv_res;
-            f.col_y[u] = -xu * cy * inv_res;
-            f.col_xu2[u] = xu * xu;
-            f.col_bin[u] = -xu * f.bin_scale;
+            let l = left(xu);
+            f.col_x[u] = -l * sy * inv_res;
+            f.col_y[u] = l * cy * inv_res;
+            f.col_xu2[u] = l * l;
+            f.col_bin[u] = l * f.bin_scale;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The split factors reproduce `CameraPose::to_world` for any pixel, pitch and yaw.
+    #[test]
+    fn factors_match_the_pose_model() {
+        let k = Intrinsics::new(64, 48, 79.0);
+        let p = Projector::new(k);
+        let mut f = FrameFactors::default();
+        for (yaw, pitch) in [(0.0f32, 0.0f32), (1.0, -0.5), (-2.5, 0.5), (3.0, -1.0)] {
+            p.factors(yaw, pitch, 1.0, &mut f);
+            let pose = CameraPose {
+                x: 0.0,
+                y: 0.0,
+                z: 0.0,
+                yaw,
+                pitch,
+            };
+            for (u, v) in [(0u32, 0u32), (63, 47), (10, 40), (50, 5)] {
+                let d = 2.5;
+                let r = k.ray(u, v);
+                let w = pose.to_world([r[0] * d, r[1] * d, d]);
+                let (u, v) = (u as usize, v as usize);
+                let x = d * (f.row_x[v] + f.col_x[u]);
+                let y = d * (f.row_y[v] + f.col_y[u]);
+                let z = d * f.row_b[v];
+                assert!(
+                    (x - w[0]).abs() < 1e-4 && (y - w[1]).abs() < 1e-4 && (z - w[2]).abs() < 1e-4
+                );
+            }
         }
     }
 }

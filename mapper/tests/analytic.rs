@@ -455,3 +455,60 @@ fn bench_cli_reads_a_semexp_dump() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// Built from the camera model alone (no shared pose code): image rows below the centre look
+/// down, so a floor fills the lower half and the upper half of a wall is above the camera.
+#[test]
+fn hand_built_frames_follow_the_camera_convention() {
+    let k = Intrinsics::default();
+    let (w, h) = (k.width as usize, k.height as usize);
+    let p = level();
+    // floor: z-depth 0.88 / yv below the horizon, max range above
+    let mut depth = vec![k.max_depth_m; w * h];
+    for v in 0..h {
+        let yv = k.ray(0, v as u32)[1];
+        if yv > 0.0 {
+            depth[v * w..(v + 1) * w].fill((0.88 / yv).min(k.max_depth_m));
+        }
+    }
+    let cat = vec![category::FLOOR; w * h];
+    let conf = vec![255u8; w * h];
+    let mut m = Mapper::new(MapParams::default()).unwrap();
+    let f = mfnp_mapper::Frame {
+        depth_m: &depth,
+        category: &cat,
+        confidence: &conf,
+        intrinsics: k,
+    };
+    let s = m.update(&f, &p).unwrap().clone();
+    assert!(cells(&m, OBSTACLE, 1).is_empty());
+    assert!(s.explored_area_m2 > 3.0, "{}", s.explored_area_m2);
+    let (r, c) = m.world_to_cell(2.0, 0.0).unwrap();
+    assert_eq!(m.floor(0).unwrap().plane(EXPLORED)[r * 960 + c], 255);
+    // wall 3 m ahead (z-depth 3 everywhere), chair label on the upper half only
+    let depth = vec![3.0f32; w * h];
+    let mut cat = vec![CHAIR; w * h];
+    cat[w * h / 2..].fill(category::WALL);
+    let params = MapParams {
+        object_min_h_m: 1.0,
+        ..MapParams::default()
+    };
+    let mut m = Mapper::new(params).unwrap();
+    let f = mfnp_mapper::Frame {
+        depth_m: &depth,
+        category: &cat,
+        confidence: &conf,
+        intrinsics: k,
+    };
+    m.update(&f, &p).unwrap();
+    let chair = cells(&m, object_channel(&m, CHAIR), 1);
+    assert!(
+        !chair.is_empty(),
+        "upper image half must be above the camera"
+    );
+    let wall_col = col_of(&m, 3.0);
+    assert!(chair
+        .iter()
+        .chain(&cells(&m, OBSTACLE, 1))
+        .all(|&(_, c)| (c as f32 - wall_col).abs() <= 1.0));
+}

@@ -134,11 +134,33 @@ pub fn load_dump(header: &Path) -> Result<DumpedGrid, CliError> {
     })
 }
 
-/// Timing of repeated solves (solve only, no file I/O).
+/// Timing of repeated solves (solve only, no file I/O). Wall time, plus this thread's CPU
+/// time where Linux exposes it (the host is shared: CPU time excludes waiting for a core,
+/// like the anchor's `thread_time`).
 #[derive(Debug, Clone, Copy)]
 pub struct Timing {
     pub median_ms: f64,
     pub min_ms: f64,
+    /// Thread CPU time per solve, averaged over the runs.
+    pub cpu_mean_ms: Option<f64>,
+}
+
+/// Nanoseconds this thread has run on a CPU (/proc/thread-self/schedstat), if available.
+pub fn thread_cpu_ns() -> Option<u64> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    s.split_whitespace().next()?.parse().ok()
+}
+
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n == 0 {
+        f64::NAN
+    } else if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
 }
 
 /// Solve `repeat` times (at least once) with one reused marcher.
@@ -148,23 +170,25 @@ pub fn time_solves(
     opts: &SolveOptions,
     repeat: usize,
 ) -> Result<Timing, CliError> {
-    let mut ms = Vec::with_capacity(repeat.max(1));
-    for _ in 0..repeat.max(1) {
+    let n = repeat.max(1);
+    let mut ms = Vec::with_capacity(n);
+    // CPU time over the whole loop: the kernel's per-thread accounting can be tick-grained.
+    let c0 = thread_cpu_ns();
+    for _ in 0..n {
         let t0 = Instant::now();
         fm.solve_coded(&g.codes, g.rows, g.cols, opts)
             .map_err(|e| CliError(e.to_string()))?;
         ms.push(t0.elapsed().as_secs_f64() * 1e3);
     }
-    ms.sort_by(f64::total_cmp);
-    let n = ms.len();
-    let median = if n % 2 == 1 {
-        ms[n / 2]
-    } else {
-        0.5 * (ms[n / 2 - 1] + ms[n / 2])
+    let cpu_mean_ms = match (c0, thread_cpu_ns()) {
+        (Some(a), Some(b)) => Some(b.saturating_sub(a) as f64 * 1e-6 / n as f64),
+        _ => None,
     };
+    let median_ms = median(&mut ms);
     Ok(Timing {
-        median_ms: median,
+        median_ms,
         min_ms: ms[0],
+        cpu_mean_ms,
     })
 }
 
@@ -200,6 +224,7 @@ pub fn run(args: &[String]) -> Result<Option<String>, CliError> {
     let line = serde_json::json!({
         "grid": g.name, "rows": g.rows, "cols": g.cols, "order": a.order.number(),
         "median_ms": timing.median_ms, "min_ms": timing.min_ms, "repeat": a.repeat,
+        "cpu_mean_ms": timing.cpu_mean_ms,
     });
     Ok(Some(line.to_string()))
 }

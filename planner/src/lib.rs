@@ -8,14 +8,16 @@
 //! covering [c, c+1) x [r, r+1); headings are `atan2(d_row, d_col)`. With rows growing along
 //! world +y this is the usual counter-clockwise yaw, so TURN_LEFT adds +30 deg.
 
-// The real-time control loop (`control_loop`) is owned by the process glue and slots in here.
 pub mod collision;
+pub mod control_loop;
 pub mod fmm;
 pub mod fmm_cli;
 pub mod frontier;
 pub mod grid;
+pub mod histogram;
 pub mod inflate;
 pub mod local_policy;
+pub mod navigate;
 
 /// Map cell size in metres.
 pub const CELL_SIZE_M: f32 = 0.05;

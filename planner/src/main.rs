@@ -1,18 +1,12 @@
-//! `planner` binary: subcommand dispatch on plain std::env::args.
+//! `planner [--config FILE]`: the planner process (real-time loop or lockstep answers).
+//! `planner fmm --grid NAME.json --out NAME.f32 [--repeat N] [--order 1|2]`: solve a dumped grid.
 
 use std::process::ExitCode;
 
-const USAGE: &str =
-    "usage: planner <subcommand> [args]\n  fmm   solve a dumped grid (planner fmm --help)";
-
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let Some((cmd, rest)) = args.split_first() else {
-        eprintln!("{USAGE}");
-        return ExitCode::from(2);
-    };
-    match cmd.as_str() {
-        "fmm" => match mfnp_planner::fmm_cli::run(rest) {
+    if args.first().map(String::as_str) == Some("fmm") {
+        return match mfnp_planner::fmm_cli::run(&args[1..]) {
             Ok(line) => {
                 if let Some(l) = line {
                     println!("{l}");
@@ -23,14 +17,9 @@ fn main() -> ExitCode {
                 eprintln!("planner fmm: {e}");
                 ExitCode::from(2)
             }
-        },
-        "-h" | "--help" | "help" => {
-            println!("{USAGE}");
-            ExitCode::SUCCESS
-        }
-        other => {
-            eprintln!("planner: unknown subcommand '{other}'\n{USAGE}");
-            ExitCode::from(2)
-        }
+        };
     }
+    mfnp_shared::runtime::process_main("planner", |args, shutdown| {
+        mfnp_planner::control_loop::run(&args.config, shutdown).map_err(Into::into)
+    })
 }

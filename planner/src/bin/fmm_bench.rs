@@ -101,14 +101,16 @@ fn run() -> Result<(), String> {
             .unwrap_or(f64::NAN)
     };
     println!(
-        "{:<10} {:>6} {:>10} {:>10} {:>12} {:>12} {:>8} {:>9} {:>10}",
+        "{:<10} {:>5} | {:>9} {:>9} {:>9} | {:>10} {:>10} | {:>9} {:>9} | {:>8} {:>9}",
         "grid",
         "runs",
-        "ours med",
+        "ours wall",
         "ours min",
+        "ours cpu",
         "skfmm wall",
         "skfmm cpu",
-        "ratio",
+        "x (wall)",
+        "x (cpu)",
         "max err",
         "mean err"
     );
@@ -140,21 +142,24 @@ fn run() -> Result<(), String> {
         )?;
         let c: serde_json::Value = serde_json::from_str(&cmp).map_err(|e| e.to_string())?;
         let (wall, cpu) = (sk(name, "wall"), sk(name, "cpu"));
+        let ours_cpu = t.cpu_mean_ms.unwrap_or(f64::NAN);
         println!(
-            "{:<10} {:>6} {:>10.2} {:>10.2} {:>12.2} {:>12.2} {:>7.1}x {:>9.4} {:>10.5}",
+            "{:<10} {:>5} | {:>9.2} {:>9.2} {:>9.2} | {:>10.2} {:>10.2} | {:>8.1}x {:>8.1}x | {:>8.4} {:>9.5}",
             name,
             runs,
             t.median_ms,
             t.min_ms,
+            ours_cpu,
             wall,
             cpu,
-            cpu / t.median_ms,
+            wall / t.median_ms,
+            cpu / ours_cpu,
             c["max_abs_err"].as_f64().unwrap_or(f64::NAN),
             c["mean_abs_err"].as_f64().unwrap_or(f64::NAN),
         );
     }
     println!(
-        "# ms are medians over runs; ratio = scikit-fmm cpu median / ours wall median (one thread)"
+        "# ms, one thread: wall = median of runs; ours cpu = mean thread CPU; skfmm cpu = median thread CPU; x = skfmm / ours"
     );
     println!(
         "# errors vs scikit-fmm order 2 on reachable cells, in cells; files in {}",

@@ -3,6 +3,20 @@
 //! Unit speed, dx = 1 cell, multi-source (sources are 0), obstacles impassable, second-order
 //! upwind stencil where available (scikit-fmm's default `order=2`), first order elsewhere.
 //! Unreachable cells are +inf internally; `write_field` can map them to NaN.
+//!
+//! Deliberate difference from scikit-fmm 2025.6: when both neighbours on an axis are frozen
+//! and the nearer one has no monotone second neighbour, scikit-fmm keeps the second value
+//! found on the *other* side and still applies the second-order formula. We use first order
+//! there (the stencil the method defines). In 1-cell corridors this moves scikit-fmm up to
+//! ~0.5 cell below us and the offset carries into the region behind (obst_960: max 0.49,
+//! mean 0.006 cells); everywhere else the two agree to f32 rounding.
+//!
+//! Speed structure: one padded f32 state array (sign bit = not final, no bounds checks), an
+//! exact two-level bucket queue (O(1) pushes, a small heap for the current 1/32-cell
+//! bucket), decrease-only lazy deletion, and the "jump" re-solve of scikit-fmm reduced to
+//! ties (the only case where it can change anything). Measured and dropped on this host:
+//! a radix heap (slower), an untidy O(1) bucket queue (same speed), branch-free and 4-lane
+//! stencils (1.5-2x slower), separate known/tentative arrays (same speed).
 
 mod bucket_queue;
 mod marcher;

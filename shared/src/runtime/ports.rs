@@ -250,6 +250,18 @@ impl<T: PlainData> Inlet<T> {
         last
     }
 
+    /// Replaces `held` with the newest sample if a newer one is queued. The held sample is
+    /// released first, so that holding one never exhausts the borrow limit. Returns true if
+    /// `held` changed.
+    pub fn refresh(&self, held: &mut Option<Received<T>>) -> bool {
+        if !self.subscriber.has_samples().unwrap_or(false) {
+            return false;
+        }
+        *held = None;
+        *held = self.latest();
+        held.is_some()
+    }
+
     /// The wake-up listener, for attaching to a WaitSet.
     pub fn listener(&self) -> &Listener<ipc::Service> {
         &self.listener

@@ -1,0 +1,361 @@
+//! One decision per map update: the MFNP policy put together. Pure: the map, the summary, the
+//! pose and the step come in; the goal for the planner and the policy events go out. LLM/VLM
+//! answers come in through [`Policy::set_llm_floor_p`], [`Policy::set_llm_pick`] and
+//! [`Policy::vlm_answer`] whenever they arrive; the policy never waits for them.
+
+use mfnp_planner::frontier::{frontier_candidates, FrontierParams, FrontierScratch};
+use mfnp_shared::category;
+use mfnp_shared::config::Config;
+use mfnp_shared::msg::{
+    EventKind, MapSummary, GOAL_EXPLORE, GOAL_NONE, GOAL_OBJECT, GOAL_STAIRS_ENTRY, GOAL_STAIRS_TRAVERSE,
+};
+
+use super::map_features::{stair_region, surroundings, target_cells, MapWindow};
+use crate::candidates::{Candidate, CandidateSelector, LlmPick, Selection, SelectorConfig};
+use crate::inter_floor::{FloorGoal, FloorObservation, InterFloor, InterFloorConfig};
+use crate::stair_policy::{CategorySet, PSource, StairInputs, StairPolicyConfig, TermSwitches};
+use crate::target::{TargetConfig, TargetDetector, TargetEvent, TargetEvidence, TargetState};
+use crate::Point2;
+
+#[derive(Debug, Clone)]
+pub struct PolicyConfig {
+    pub stair_policy: bool,
+    pub stair: StairPolicyConfig,
+    pub inter: InterFloorConfig,
+    pub selector: SelectorConfig,
+    pub target: TargetConfig,
+    pub frontier: FrontierParams,
+    pub replan_every: u32,
+    /// Points a semantic cell needs to count (the mapper keeps raw counts).
+    pub min_points: u8,
+    pub object_radius_m: f32,
+    pub explore_radius_m: f32,
+    /// Half size of the square around a candidate whose objects and explored share are read
+    /// (L3MVN's 80 x 80 cells = 4 m).
+    pub surroundings_half: usize,
+}
+
+impl PolicyConfig {
+    pub fn from_config(cfg: &Config, vlm: bool) -> Self {
+        let d = &cfg.decider;
+        let s = &d.stair;
+        let stair = StairPolicyConfig {
+            episode_steps: cfg.task.max_steps,
+            no_change_first: s.min_step,
+            no_change_last: s.margin_end,
+            weights: [s.w_time, s.w_objects, s.w_explored, s.w_llm],
+            threshold: s.threshold,
+            terms: TermSwitches {
+                time: s.w_time > 0.0,
+                objects: s.w_objects > 0.0,
+                stagnation: s.w_explored > 0.0,
+                llm: s.w_llm > 0.0,
+            },
+            ..StairPolicyConfig::default()
+        };
+        let target = TargetConfig {
+            min_cells: d.min_target_cells,
+            beta: d.beta,
+            threshold: d.confirm_threshold,
+            // Without a VLM there is nothing to wait for: decide on the segmentation at once.
+            vlm_wait_steps: if vlm { TargetConfig::default().vlm_wait_steps } else { 0 },
+            ..TargetConfig::default()
+        };
+        Self {
+            stair_policy: d.stair_policy,
+            stair,
+            inter: InterFloorConfig {
+                timeout_steps: s.timeout_steps,
+                cooldown_steps: s.cooldown_steps,
+                ..InterFloorConfig::default()
+            },
+            selector: SelectorConfig::default(),
+            target,
+            frontier: FrontierParams {
+                alpha: d.alpha,
+                cell_size_m: cfg.mapper.resolution_m,
+                obstacle_radius: ((cfg.planner.robot_radius_m) / cfg.mapper.resolution_m).round() as usize,
+                ..FrontierParams::default()
+            },
+            replan_every: d.replan_every,
+            min_points: 1,
+            object_radius_m: 0.5,
+            explore_radius_m: 0.4,
+            surroundings_half: 40,
+        }
+    }
+}
+
+pub struct StepInput<'a> {
+    pub episode_id: u32,
+    pub step: u32,
+    pub target: u8,
+    pub map: MapWindow<'a>,
+    pub summary: &'a MapSummary,
+    pub floor: i32,
+    pub agent: Point2,
+    pub on_stairs: bool,
+}
+
+/// The goal as the planner gets it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GoalOut {
+    pub kind: u8,
+    pub point: Point2,
+    pub radius_m: f32,
+    pub stop_at_goal: bool,
+    pub block: Option<(Point2, f32)>,
+    pub epoch: u32,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct EventOut {
+    pub kind: EventKind,
+    pub values: [f32; 8],
+    pub text: String,
+}
+
+pub struct StepOutput {
+    pub goal: GoalOut,
+    pub events: Vec<EventOut>,
+    /// The target detector wants the VLM to look at the current frame.
+    pub vlm_check: Option<u64>,
+    /// Candidates eligible for an LLM ranking, with the set id to tag the answer.
+    pub llm_candidates: Option<(u64, Vec<Candidate>)>,
+}
+
+pub struct Policy {
+    cfg: PolicyConfig,
+    detector: TargetDetector,
+    inter: InterFloor,
+    selector: CandidateSelector,
+    scratch: FrontierScratch,
+    episode: u32,
+    explore_goal: Option<Point2>,
+    goal_step: u32,
+    epoch: u32,
+    last_goal: Option<(u8, Point2)>,
+    set_id: u64,
+    llm_pick: Option<LlmPick>,
+    llm_floor_p: Option<f32>,
+    block: Option<(Point2, f32)>,
+}
+
+fn event(kind: EventKind, values: &[f32], text: impl Into<String>) -> EventOut {
+    let mut v = [0.0; 8];
+    for (d, s) in v.iter_mut().zip(values) {
+        *d = *s;
+    }
+    EventOut { kind, values: v, text: text.into() }
+}
+
+impl Policy {
+    pub fn new(cfg: PolicyConfig) -> Self {
+        Self {
+            detector: TargetDetector::new(cfg.target.clone()),
+            inter: InterFloor::new(cfg.inter.clone()),
+            selector: CandidateSelector::new(cfg.selector.clone()),
+            scratch: FrontierScratch::default(),
+            cfg,
+            episode: u32::MAX,
+            explore_goal: None,
+            goal_step: 0,
+            epoch: 0,
+            last_goal: None,
+            set_id: 0,
+            llm_pick: None,
+            llm_floor_p: None,
+            block: None,
+        }
+    }
+
+    fn reset(&mut self, episode: u32) {
+        let cfg = self.cfg.clone();
+        *self = Self::new(cfg);
+        self.episode = episode;
+    }
+
+    pub fn set_llm_pick(&mut self, pick: LlmPick) {
+        self.llm_pick = Some(pick);
+    }
+
+    pub fn set_llm_floor_p(&mut self, p: f32) {
+        self.llm_floor_p = Some(p.clamp(0.0, 1.0));
+    }
+
+    pub fn vlm_answer(&mut self, step: u32, check_id: u64, p_vlm: f32) -> bool {
+        self.detector.vlm_answer(step, check_id, p_vlm)
+    }
+
+    pub fn step(&mut self, inp: &StepInput) -> StepOutput {
+        if inp.episode_id != self.episode {
+            self.reset(inp.episode_id);
+        }
+        let mut events = Vec::new();
+        let mut vlm_check = None;
+        let mut llm_candidates = None;
+        let step = inp.step;
+
+        // 1. The target, confirmed by the VLM where one is configured.
+        let evidence = target_cells(&inp.map, inp.target, self.cfg.min_points, inp.agent).map(|(cells, point)| {
+            TargetEvidence { cells, point, p_seg: 1.0 }
+        });
+        self.detector.update(step, evidence);
+        for ev in self.detector.drain_events() {
+            match ev {
+                TargetEvent::RequestVlmCheck { check_id, point, .. } => {
+                    vlm_check = Some(check_id);
+                    events.push(event(EventKind::TargetDetected, &[point.x, point.y], category::name(inp.target)));
+                }
+                TargetEvent::Confirmed { point, c, p_vlm, .. } => events.push(event(
+                    EventKind::TargetConfirmed,
+                    &[point.x, point.y, c, p_vlm.unwrap_or(-1.0)],
+                    category::name(inp.target),
+                )),
+                TargetEvent::Rejected { point, c, p_vlm, .. } => events.push(event(
+                    EventKind::TargetRejected,
+                    &[point.x, point.y, c, p_vlm.unwrap_or(-1.0)],
+                    category::name(inp.target),
+                )),
+            }
+        }
+        if let TargetState::Confirmed { point, .. } = self.detector.state() {
+            let goal = GoalOut {
+                kind: GOAL_OBJECT,
+                point,
+                radius_m: self.cfg.object_radius_m,
+                stop_at_goal: true,
+                block: None,
+                epoch: 0,
+            };
+            return self.finish(goal, events, vlm_check, llm_candidates);
+        }
+
+        // 2. Between floors: the inter-floor state machine owns the goal.
+        let floor_goal = self.inter.update(FloorObservation { step, floor: inp.floor, on_stairs: inp.on_stairs });
+        self.drain_floor_events(&mut events);
+        let region = stair_region(&inp.map, self.cfg.min_points, inp.agent, inp.floor);
+        match floor_goal {
+            FloorGoal::StairEntrance(p) => {
+                let goal = GoalOut { kind: GOAL_STAIRS_ENTRY, point: p, radius_m: 0.3, stop_at_goal: false, block: None, epoch: 0 };
+                return self.finish(goal, events, vlm_check, llm_candidates);
+            }
+            FloorGoal::StairFarEnd(p) => {
+                // The flight reveals itself as the agent climbs: aim at the farthest stair seen.
+                let far = region.map_or(p, |r| if r.far_end.dist(inp.agent) > p.dist(inp.agent) { r.far_end } else { p });
+                let goal = GoalOut {
+                    kind: GOAL_STAIRS_TRAVERSE,
+                    point: far,
+                    radius_m: 0.3,
+                    stop_at_goal: false,
+                    block: self.block,
+                    epoch: 0,
+                };
+                return self.finish(goal, events, vlm_check, llm_candidates);
+            }
+            FloorGoal::Explore => {
+                self.block = None;
+            }
+        }
+
+        // 3. The stair decision (MFNP's N), only with stairs mapped on this floor.
+        if self.cfg.stair_policy && self.inter.stair_policy_enabled(step) {
+            let seen = CategorySet::from_ids(
+                (0..category::NUM_OBJECTS as u8)
+                    .map(|k| category::OBJECT_BASE + k)
+                    .filter(|&id| inp.summary.category_cells.get(id as usize).is_some_and(|&n| n > 0)),
+            );
+            let (p_llm, p_source) = match self.llm_floor_p {
+                Some(p) => (p, PSource::Llm),
+                None => (crate::prior::floor_change_prior(inp.target, seen), PSource::Prior),
+            };
+            let decision = self.cfg.stair.evaluate(&StairInputs {
+                step,
+                stairs_mapped: region.is_some(),
+                enabled: true,
+                seen_on_floor: seen,
+                explored_growth: Some(inp.summary.explored_growth.clamp(0.0, 1.0)),
+                p_llm,
+                p_source,
+            });
+            if decision.change_floor {
+                let t = &decision.terms;
+                let c = t.contributions;
+                events.push(event(
+                    EventKind::StairDecision,
+                    &[t.n, c[0], c[1], c[2], c[3], t.threshold, t.f_t, t.e_t],
+                    format!("N={:.3} objects {}/{} P={:.2} {:?}", t.n, t.objects_seen, t.objects_total, t.p_llm, t.p_source),
+                ));
+                if let Some(r) = region {
+                    if self.inter.request_floor_change(step, inp.floor, r) {
+                        self.drain_floor_events(&mut events);
+                        let goal = GoalOut { kind: GOAL_STAIRS_ENTRY, point: r.entrance, radius_m: 0.3, stop_at_goal: false, block: None, epoch: 0 };
+                        return self.finish(goal, events, vlm_check, llm_candidates);
+                    }
+                    self.drain_floor_events(&mut events);
+                }
+            }
+        }
+
+        // 4. Exploration: frontier candidates, > 90 % explored excluded, LLM or prior ranking.
+        let due = self.explore_goal.is_none_or(|g| g.dist(inp.agent) < 0.6)
+            || step.saturating_sub(self.goal_step) >= self.cfg.replan_every;
+        if due {
+            self.explore_goal = self.pick_frontier(inp, &mut llm_candidates);
+            self.goal_step = step;
+        }
+        let goal = match self.explore_goal {
+            Some(p) => GoalOut { kind: GOAL_EXPLORE, point: p, radius_m: self.cfg.explore_radius_m, stop_at_goal: false, block: None, epoch: 0 },
+            None => GoalOut { kind: GOAL_NONE, point: inp.agent, radius_m: 0.0, stop_at_goal: false, block: None, epoch: 0 },
+        };
+        self.finish(goal, events, vlm_check, llm_candidates)
+    }
+
+    fn pick_frontier(&mut self, inp: &StepInput, llm_out: &mut Option<(u64, Vec<Candidate>)>) -> Option<Point2> {
+        let w = &inp.map;
+        let agent = w.cell(inp.agent)?;
+        let res = frontier_candidates(w.plane(0), w.plane(1), w.rows, w.cols, agent, &self.cfg.frontier, &mut self.scratch).ok()?;
+        let cands: Vec<Candidate> = res
+            .candidates
+            .iter()
+            .enumerate()
+            .map(|(i, c)| {
+                let (objects, explored_fraction) = surroundings(w, c.row, c.col, self.cfg.surroundings_half, self.cfg.min_points);
+                Candidate { id: i as u32, point: w.world(c.row, c.col), score: c.score, objects, explored_fraction }
+            })
+            .collect();
+        self.set_id += 1;
+        let pick = self.llm_pick.take();
+        let sel = self.selector.select(inp.step, inp.agent, inp.target, self.set_id, &cands, pick);
+        if !cands.is_empty() {
+            *llm_out = Some((self.set_id, cands));
+        }
+        match sel {
+            Selection::Candidate { point, .. } => Some(point),
+            Selection::FreeExplore { point, .. } => point,
+            Selection::None => None,
+        }
+    }
+
+    fn drain_floor_events(&mut self, events: &mut Vec<EventOut>) {
+        use crate::inter_floor::EventKind as K;
+        for ev in self.inter.drain_events() {
+            if let K::BlockEntrance { point, radius_m, .. } = ev.kind {
+                self.block = Some((point, radius_m));
+            }
+            events.push(event(EventKind::InterFloorTransition, &[ev.step as f32], format!("{:?}", ev.kind)));
+        }
+    }
+
+    fn finish(&mut self, mut goal: GoalOut, events: Vec<EventOut>, vlm_check: Option<u64>, llm_candidates: Option<(u64, Vec<Candidate>)>) -> StepOutput {
+        let key = (goal.kind, goal.point);
+        let mut events = events;
+        if self.last_goal.is_none_or(|(k, p)| k != key.0 || p.dist(key.1) > 0.3) {
+            self.epoch += 1;
+            self.last_goal = Some(key);
+            events.push(event(EventKind::GoalChanged, &[goal.kind as f32, goal.point.x, goal.point.y], ""));
+        }
+        goal.epoch = self.epoch;
+        StepOutput { goal, events, vlm_check, llm_candidates }
+    }
+}

@@ -1,0 +1,221 @@
+//! The planner process. Real time: a fixed-rate loop that reads the newest map, goal and robot
+//! state without waiting for any of them, always publishes a command (stand still without a
+//! valid goal, map or robot link), stamps valid-until for the driver's deadman, and keeps a
+//! latency histogram and a deadline-miss count. Lockstep: one discrete action per camera frame,
+//! computed once the map and the decider's goal for that frame are in (evaluation only; the
+//! real-time loop never waits for the decider).
+
+use std::time::Duration;
+
+use mfnp_shared::config::{Config, RunMode};
+use mfnp_shared::msg::{
+    LocalMap, NavCmd, NavGoal, RobotState, CH_OBSTACLE, CMD_DISCRETE, CMD_STAND, CMD_VELOCITY, GAIT_STAIRS, GAIT_TROT,
+    GOAL_NONE, GOAL_STAIRS_TRAVERSE, GOAL_STOP, LINK_OK,
+};
+use mfnp_shared::runtime::{create_node, ms_to_ns, now_ns, Inlet, Outlet, Shutdown, Systemd};
+use mfnp_shared::services;
+
+use crate::histogram::LatencyHistogram;
+use crate::local_policy::{Action, VelocityLimits};
+use crate::navigate::{GoalSpec, MapView, NavParams, Navigator};
+
+pub fn nav_params(cfg: &Config) -> NavParams {
+    let mut p = NavParams::default();
+    let res = cfg.mapper.resolution_m;
+    p.traversible.inflate_radius = ((cfg.planner.robot_radius_m + cfg.planner.clearance_m) / res).round() as usize;
+    p.discrete.stop_radius_cells = cfg.planner.stop_radius_m / res;
+    p.pursuit.stop_radius_cells = cfg.planner.stop_radius_m / res;
+    p.pursuit.cell_size_m = res;
+    p
+}
+
+pub fn goal_spec(g: &NavGoal) -> Option<GoalSpec> {
+    if matches!(g.kind, GOAL_NONE | GOAL_STOP) || !(g.x.is_finite() && g.y.is_finite() && g.radius_m.is_finite()) {
+        return None;
+    }
+    Some(GoalSpec {
+        x: g.x,
+        y: g.y,
+        radius_m: g.radius_m,
+        stop_at_goal: g.stop_at_goal != 0,
+        block: (g.block_radius_m > 0.0).then_some((g.block_x, g.block_y, g.block_radius_m)),
+    })
+}
+
+fn view(map: &LocalMap) -> MapView<'_> {
+    let h = &map.header;
+    MapView {
+        obstacle: map.channel(CH_OBSTACLE),
+        rows: h.rows as usize,
+        cols: h.cols as usize,
+        origin_x: h.origin_x,
+        origin_y: h.origin_y,
+        resolution_m: h.resolution_m,
+        floor: h.floor,
+    }
+}
+
+pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
+    let node = create_node(&cfg.graph, "planner").map_err(|e| e.to_string())?;
+    let maps = Inlet::<LocalMap>::open(&node, services::MAP_SEMANTIC).map_err(|e| e.to_string())?;
+    let goals = Inlet::<NavGoal>::open(&node, services::NAV_GOAL).map_err(|e| e.to_string())?;
+    let states = Inlet::<RobotState>::open(&node, services::ROBOT_STATE).map_err(|e| e.to_string())?;
+    let mut cmds = Outlet::<NavCmd>::open(&node, services::NAV_CMD).map_err(|e| e.to_string())?;
+    let mut nav = Navigator::new(nav_params(cfg));
+    let mut systemd = Systemd::from_env();
+    systemd.ready();
+    let result = match cfg.graph.mode {
+        RunMode::Lockstep => lockstep(cfg, &shutdown, &maps, &goals, &mut cmds, &mut nav, &mut systemd),
+        RunMode::Realtime => realtime(cfg, &shutdown, &maps, &goals, &states, &mut cmds, &mut nav, &mut systemd),
+    };
+    systemd.stopping();
+    result
+}
+
+fn lockstep(
+    _cfg: &Config,
+    shutdown: &Shutdown,
+    maps: &Inlet<LocalMap>,
+    goals: &Inlet<NavGoal>,
+    cmds: &mut Outlet<NavCmd>,
+    nav: &mut Navigator,
+    systemd: &mut Systemd,
+) -> Result<(), String> {
+    let mut map: Option<mfnp_shared::runtime::Received<LocalMap>> = None;
+    let mut goal: Option<NavGoal> = None;
+    let (mut answered, mut episode, mut seq) = (0u64, u32::MAX, 0u64);
+    let mut hist = LatencyHistogram::default();
+    while !shutdown.requested() {
+        systemd.pet(now_ns());
+        maps.refresh(&mut map);
+        while let Some(g) = goals.next() {
+            goal = Some(*g);
+        }
+        let (Some(m), Some(g)) = (map.as_ref(), goal) else {
+            maps.wait(Duration::from_millis(20));
+            continue;
+        };
+        let frame = m.header.episode.frame_seq;
+        // Wait until the decider has answered this very frame (determinism), once per frame.
+        if frame == answered || g.episode.frame_seq != frame {
+            goals.wait(Duration::from_millis(5));
+            continue;
+        }
+        let t0 = now_ns();
+        if m.header.episode.episode_id != episode {
+            nav.reset_episode();
+            episode = m.header.episode.episode_id;
+        }
+        let action = match (g.kind, goal_spec(&g)) {
+            (GOAL_STOP, _) => Action::Stop,
+            (_, Some(spec)) => {
+                let out = nav.plan_discrete(&view(m), &spec, m.header.agent_x, m.header.agent_y, m.header.agent_yaw);
+                if out.stuck {
+                    tracing::warn!(frame, "stuck after bounded escapes");
+                }
+                out.action
+            }
+            _ => Action::TurnLeft,
+        };
+        seq += 1;
+        let now = now_ns();
+        cmds.publish(NavCmd {
+            seq,
+            stamp_ns: now,
+            valid_until_ns: now + ms_to_ns(1000),
+            episode: m.header.episode,
+            kind: CMD_DISCRETE,
+            action: action as u8,
+            gait: GAIT_TROT,
+            ..NavCmd::default()
+        });
+        hist.record(now - t0);
+        answered = frame;
+    }
+    tracing::info!(answers = seq, plan = ?hist.summary(), "planner (lockstep) stopping");
+    Ok(())
+}
+
+#[allow(clippy::too_many_arguments)]
+fn realtime(
+    cfg: &Config,
+    shutdown: &Shutdown,
+    maps: &Inlet<LocalMap>,
+    goals: &Inlet<NavGoal>,
+    states: &Inlet<RobotState>,
+    cmds: &mut Outlet<NavCmd>,
+    nav: &mut Navigator,
+    systemd: &mut Systemd,
+) -> Result<(), String> {
+    let period_ns = (1e9 / cfg.planner.rate_hz as f64) as u64;
+    let stale_ns = ms_to_ns(cfg.planner.stale_ms);
+    let valid_ns = ms_to_ns(cfg.planner.cmd_valid_ms);
+    let trot = VelocityLimits {
+        vx_min: 0.0,
+        vx_max: cfg.planner.max_vx,
+        vy_max: cfg.planner.max_vy,
+        yaw_rate_max: cfg.planner.max_yaw_rate,
+    };
+    let mut map: Option<mfnp_shared::runtime::Received<LocalMap>> = None;
+    let (mut goal, mut state): (Option<NavGoal>, Option<RobotState>) = (None, None);
+    let (mut seq, mut misses, mut next) = (0u64, 0u64, now_ns() + period_ns);
+    let mut hist = LatencyHistogram::default();
+    let mut next_log = now_ns() + 10_000_000_000;
+    while !shutdown.requested() {
+        let now = now_ns();
+        if now < next {
+            std::thread::sleep(Duration::from_nanos(next - now));
+        }
+        let t0 = now_ns();
+        maps.refresh(&mut map);
+        if let Some(g) = goals.latest() {
+            goal = Some(*g);
+        }
+        if let Some(s) = states.latest() {
+            state = Some(*s);
+        }
+        let fresh_map = map.as_ref().filter(|m| t0.saturating_sub(m.header.stamp_ns) < stale_ns);
+        let link_ok = state.is_some_and(|s| s.link == LINK_OK && t0.saturating_sub(s.stamp_ns) < stale_ns);
+        let mut cmd = NavCmd { kind: CMD_STAND, gait: GAIT_TROT, ..NavCmd::default() };
+        if let (Some(m), Some(g), true) = (fresh_map, goal, link_ok) {
+            if let Some(spec) = goal_spec(&g) {
+                let stairs = g.kind == GOAL_STAIRS_TRAVERSE || state.is_some_and(|s| s.on_stairs != 0);
+                let limits = if stairs { VelocityLimits::STAIRS } else { trot };
+                let v = nav.plan_velocity(&view(m), &spec, m.header.agent_x, m.header.agent_y, m.header.agent_yaw, &limits);
+                if !v.reached {
+                    cmd = NavCmd {
+                        kind: CMD_VELOCITY,
+                        gait: if stairs { GAIT_STAIRS } else { GAIT_TROT },
+                        vx: v.vx,
+                        vy: v.vy,
+                        yaw_rate: v.yaw_rate,
+                        episode: m.header.episode,
+                        ..NavCmd::default()
+                    };
+                }
+            }
+        }
+        seq += 1;
+        let stamp = now_ns();
+        cmd.seq = seq;
+        cmd.stamp_ns = stamp;
+        cmd.valid_until_ns = stamp + valid_ns;
+        cmds.publish(cmd);
+        let took = now_ns() - t0;
+        hist.record(took);
+        if took > period_ns {
+            misses += 1;
+        }
+        next += period_ns;
+        if now_ns() > next + period_ns {
+            next = now_ns() + period_ns;
+        }
+        systemd.pet(stamp);
+        if stamp > next_log {
+            next_log = stamp + 10_000_000_000;
+            tracing::info!(ticks = seq, deadline_misses = misses, latency = ?hist.summary(), "planner");
+        }
+    }
+    tracing::info!(ticks = seq, deadline_misses = misses, latency = ?hist.summary(), "planner stopping");
+    Ok(())
+}

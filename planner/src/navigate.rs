@@ -1,0 +1,269 @@
+//! Map + goal + pose -> the next motion, for both run modes. Owns every buffer it needs (reused
+//! across calls) and the per-episode collision marks, which are kept per floor in world-fixed
+//! coordinates so that re-centring the map window does not lose them.
+
+use std::collections::HashMap;
+
+use crate::collision::{CollisionEvent, CollisionHandler, CollisionParams};
+use crate::fmm::{FastMarcher, SolveOptions, Sources};
+use crate::inflate::{build_traversible, Inflater, TraversibleParams};
+use crate::local_policy::{
+    velocity_command, Action, Decision, DiscreteParams, DiscretePolicy, Pose2, PursuitParams, VelocityCommand,
+    VelocityLimits,
+};
+
+/// The planner's view of one map window (u8 channels, row-major, rows north, columns east).
+#[derive(Debug, Clone, Copy)]
+pub struct MapView<'a> {
+    pub obstacle: &'a [u8],
+    pub rows: usize,
+    pub cols: usize,
+    pub origin_x: f32,
+    pub origin_y: f32,
+    pub resolution_m: f32,
+    pub floor: i32,
+}
+
+impl MapView<'_> {
+    /// Continuous (x = col, y = row) cell coordinates of a world point.
+    pub fn to_cells(&self, x: f32, y: f32) -> (f32, f32) {
+        ((x - self.origin_x) / self.resolution_m, (y - self.origin_y) / self.resolution_m)
+    }
+
+    fn cell_of(&self, x: f32, y: f32) -> Option<(usize, usize)> {
+        let (cx, cy) = self.to_cells(x, y);
+        (cx >= 0.0 && cy >= 0.0 && (cx as usize) < self.cols && (cy as usize) < self.rows)
+            .then(|| (cy as usize, cx as usize))
+    }
+}
+
+/// Where to go, in world coordinates.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GoalSpec {
+    pub x: f32,
+    pub y: f32,
+    pub radius_m: f32,
+    /// STOP on arrival (object goals) rather than only reporting `reached`.
+    pub stop_at_goal: bool,
+    /// A disc to treat as obstacle (the stair entrance behind the agent).
+    pub block: Option<(f32, f32, f32)>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NavParams {
+    pub traversible: TraversibleParams,
+    pub discrete: DiscreteParams,
+    pub pursuit: PursuitParams,
+    pub collision: CollisionParams,
+}
+
+impl Default for NavParams {
+    fn default() -> Self {
+        Self {
+            traversible: TraversibleParams::default(),
+            discrete: DiscreteParams::default(),
+            pursuit: PursuitParams::default(),
+            collision: CollisionParams::default(),
+        }
+    }
+}
+
+/// Collision marks of one floor: a world-fixed grid with its own origin.
+struct Marks {
+    origin: (f32, f32),
+    res: f32,
+    cells: HashMap<(i32, i32), ()>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DiscreteOutcome {
+    pub action: Action,
+    pub decision: Decision,
+    pub collided: bool,
+    /// The collision handler gave up: bounded escapes did not free the agent.
+    pub stuck: bool,
+}
+
+pub struct Navigator {
+    pub params: NavParams,
+    inflater: Inflater,
+    blocked: Vec<u8>,
+    trav: Vec<u8>,
+    goal_mask: Vec<u8>,
+    window_marks: Vec<u8>,
+    mark_scratch: Vec<u8>,
+    fmm: FastMarcher,
+    policy: DiscretePolicy,
+    collision: CollisionHandler,
+    marks: HashMap<i32, Marks>,
+    last: Option<(Action, f32, f32, i32)>,
+}
+
+impl Navigator {
+    pub fn new(params: NavParams) -> Self {
+        Self {
+            params,
+            inflater: Inflater::new(),
+            blocked: Vec::new(),
+            trav: Vec::new(),
+            goal_mask: Vec::new(),
+            window_marks: Vec::new(),
+            mark_scratch: Vec::new(),
+            fmm: FastMarcher::new(),
+            policy: DiscretePolicy::new(params.discrete),
+            collision: CollisionHandler::new(params.collision),
+            marks: HashMap::new(),
+            last: None,
+        }
+    }
+
+    /// Forget everything episode-specific.
+    pub fn reset_episode(&mut self) {
+        self.marks.clear();
+        self.collision.reset_episode();
+        self.policy.reset();
+        self.last = None;
+    }
+
+    /// New goal: the committed heading no longer applies.
+    pub fn new_goal(&mut self) {
+        self.policy.reset();
+    }
+
+    pub fn total_collisions(&self) -> u32 {
+        self.collision.total_collisions
+    }
+
+    /// The traversible grid of the last plan (1 free), for tests and logs.
+    pub fn traversible(&self) -> &[u8] {
+        &self.trav
+    }
+
+    /// Builds traversible + goal field. Returns false if the goal or agent is off the map.
+    fn prepare(&mut self, map: &MapView, goal: &GoalSpec, agent: Pose2) -> bool {
+        let n = map.rows * map.cols;
+        self.blocked.resize(n, 0);
+        self.trav.resize(n, 0);
+        self.goal_mask.clear();
+        self.goal_mask.resize(n, 0);
+        self.window_marks.clear();
+        self.window_marks.resize(n, 0);
+        if let Some(m) = self.marks.get(&map.floor) {
+            for &(ix, iy) in m.cells.keys() {
+                let (x, y) = (m.origin.0 + (ix as f32 + 0.5) * m.res, m.origin.1 + (iy as f32 + 0.5) * m.res);
+                if let Some((r, c)) = map.cell_of(x, y) {
+                    self.window_marks[r * map.cols + c] = 1;
+                }
+            }
+        }
+        if let Some((bx, by, br)) = goal.block {
+            disc(&mut self.window_marks, map, bx, by, br);
+        }
+        let agent_cell = agent.cell();
+        let agent_rc = (agent_cell.0 >= 0 && agent_cell.1 >= 0).then_some((agent_cell.0 as usize, agent_cell.1 as usize));
+        if build_traversible(
+            &mut self.inflater,
+            map.obstacle,
+            Some(&self.window_marks),
+            map.rows,
+            map.cols,
+            agent_rc,
+            &self.params.traversible,
+            &mut self.blocked,
+            &mut self.trav,
+        )
+        .is_err()
+        {
+            return false;
+        }
+        if disc(&mut self.goal_mask, map, goal.x, goal.y, goal.radius_m.max(map.resolution_m)) == 0 {
+            return false;
+        }
+        let opts = SolveOptions::default();
+        self.fmm.solve(&self.trav, map.rows, map.cols, Sources::Mask(&self.goal_mask), &opts).is_ok()
+    }
+
+    fn pose_in(map: &MapView, x: f32, y: f32, yaw: f32) -> Pose2 {
+        let (cx, cy) = map.to_cells(x, y);
+        Pose2 { x: cx, y: cy, heading: yaw }
+    }
+
+    /// One lockstep step: the Habitat action for the agent at world (x, y, yaw).
+    pub fn plan_discrete(&mut self, map: &MapView, goal: &GoalSpec, x: f32, y: f32, yaw: f32) -> DiscreteOutcome {
+        let pose = Self::pose_in(map, x, y, yaw);
+        let mut collided = false;
+        if let Some((Action::MoveForward, px, py, floor)) = self.last {
+            if floor == map.floor {
+                let prev = Self::pose_in(map, px, py, yaw);
+                let mut grid = std::mem::take(&mut self.mark_scratch);
+                grid.clear();
+                grid.resize(map.rows * map.cols, 0);
+                if let Ok(CollisionEvent::Collided { .. }) =
+                    self.collision.after_forward(prev, pose, &mut grid, map.rows, map.cols)
+                {
+                    collided = true;
+                    self.remember_marks(map, &grid);
+                }
+                self.mark_scratch = grid;
+            }
+        }
+        let decision = if self.prepare(map, goal, pose) {
+            self.policy.act(&self.fmm, &self.trav, pose, goal.stop_at_goal)
+        } else {
+            Decision { action: Action::TurnLeft, stg: None, reached: false, replan: true, distance_cells: f32::INFINITY }
+        };
+        let action = self.collision.override_action().unwrap_or(decision.action);
+        self.last = Some((action, x, y, map.floor));
+        DiscreteOutcome { action, decision, collided, stuck: self.collision.is_stuck() }
+    }
+
+    /// One real-time tick: a velocity command within `limits`.
+    pub fn plan_velocity(
+        &mut self,
+        map: &MapView,
+        goal: &GoalSpec,
+        x: f32,
+        y: f32,
+        yaw: f32,
+        limits: &VelocityLimits,
+    ) -> VelocityCommand {
+        let pose = Self::pose_in(map, x, y, yaw);
+        if !self.prepare(map, goal, pose) {
+            return VelocityCommand { blocked: true, ..VelocityCommand::default() };
+        }
+        velocity_command(&self.fmm, &self.trav, pose, limits, &self.params.pursuit)
+    }
+
+    fn remember_marks(&mut self, map: &MapView, grid: &[u8]) {
+        let m = self.marks.entry(map.floor).or_insert_with(|| Marks {
+            origin: (map.origin_x, map.origin_y),
+            res: map.resolution_m,
+            cells: HashMap::new(),
+        });
+        for (i, _) in grid.iter().enumerate().filter(|(_, &v)| v > 0) {
+            let (r, c) = (i / map.cols, i % map.cols);
+            let (wx, wy) = (map.origin_x + (c as f32 + 0.5) * map.resolution_m, map.origin_y + (r as f32 + 0.5) * map.resolution_m);
+            let key = (((wx - m.origin.0) / m.res).floor() as i32, ((wy - m.origin.1) / m.res).floor() as i32);
+            m.cells.insert(key, ());
+        }
+    }
+}
+
+/// Sets the cells within `radius` of world (x, y); returns how many are inside the map.
+fn disc(mask: &mut [u8], map: &MapView, x: f32, y: f32, radius: f32) -> usize {
+    let (cx, cy) = map.to_cells(x, y);
+    let rc = radius / map.resolution_m;
+    let (r0, r1) = ((cy - rc).floor().max(0.0) as usize, ((cy + rc).ceil().max(0.0) as usize).min(map.rows));
+    let (c0, c1) = ((cx - rc).floor().max(0.0) as usize, ((cx + rc).ceil().max(0.0) as usize).min(map.cols));
+    let mut n = 0;
+    for r in r0..r1 {
+        for c in c0..c1 {
+            let (dx, dy) = (c as f32 + 0.5 - cx, r as f32 + 0.5 - cy);
+            if dx * dx + dy * dy <= rc * rc {
+                mask[r * map.cols + c] = 1;
+                n += 1;
+            }
+        }
+    }
+    n
+}
