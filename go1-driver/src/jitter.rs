@@ -10,7 +10,12 @@ pub struct GapHistogram {
 
 impl Default for GapHistogram {
     fn default() -> Self {
-        Self { buckets: vec![0; 100_001], count: 0, max_us: 0, last_ns: None }
+        Self {
+            buckets: vec![0; 100_001],
+            count: 0,
+            max_us: 0,
+            last_ns: None,
+        }
     }
 }
 

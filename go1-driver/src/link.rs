@@ -30,7 +30,12 @@ impl Link {
     pub fn open(bind: SocketAddr, robot: SocketAddr) -> std::io::Result<Self> {
         let socket = UdpSocket::bind(bind)?;
         socket.set_nonblocking(true)?;
-        Ok(Self { socket, robot, buf: Box::new([0; 2048]), stats: LinkStats::default() })
+        Ok(Self {
+            socket,
+            robot,
+            buf: Box::new([0; 2048]),
+            stats: LinkStats::default(),
+        })
     }
 
     pub fn local_addr(&self) -> std::io::Result<SocketAddr> {

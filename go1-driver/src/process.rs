@@ -8,8 +8,8 @@ use std::time::Duration;
 
 use mfnp_shared::config::Config;
 use mfnp_shared::msg::{
-    EventKind, NavCmd, PolicyEvent, RobotState, Text64, CMD_STAND, CMD_VELOCITY, GAIT_STAIRS, LINK_LOST, LINK_OK,
-    LINK_WAITING,
+    EventKind, NavCmd, PolicyEvent, RobotState, Text64, CMD_STAND, CMD_VELOCITY, GAIT_STAIRS,
+    LINK_LOST, LINK_OK, LINK_WAITING,
 };
 use mfnp_shared::runtime::{create_node, ms_to_ns, now_ns, Inlet, Outlet, Shutdown, Systemd};
 use mfnp_shared::services;
@@ -40,14 +40,26 @@ impl Options {
             let mut val = || it.next().cloned().ok_or(format!("{a} needs a value"));
             match a.as_str() {
                 "--robot" => robot = val()?,
-                "--local-port" => port = val()?.parse().map_err(|e| format!("--local-port: {e}"))?,
+                "--local-port" => {
+                    port = val()?.parse().map_err(|e| format!("--local-port: {e}"))?
+                }
                 "--stats" => stats_path = Some(val()?),
                 other => return Err(format!("unknown argument {other:?}")),
             }
         }
-        let robot = robot.parse().map_err(|e| format!("robot address {robot:?}: {e}"))?;
-        let ip: std::net::IpAddr = cfg.driver.bind_addr.parse().map_err(|e| format!("driver.bind_addr: {e}"))?;
-        Ok(Self { robot, bind: SocketAddr::new(ip, port), stats_path })
+        let robot = robot
+            .parse()
+            .map_err(|e| format!("robot address {robot:?}: {e}"))?;
+        let ip: std::net::IpAddr = cfg
+            .driver
+            .bind_addr
+            .parse()
+            .map_err(|e| format!("driver.bind_addr: {e}"))?;
+        Ok(Self {
+            robot,
+            bind: SocketAddr::new(ip, port),
+            stats_path,
+        })
     }
 }
 
@@ -72,10 +84,18 @@ fn to_request(cmd: &NavCmd, level_flag: u8) -> Option<Request> {
     };
     let mut hc = HighCmd::with_level(level_flag);
     hc.mode = mode::WALK;
-    hc.gait_type = if cmd.gait == GAIT_STAIRS { gait::CLIMB_STAIR } else { gait::TROT };
+    hc.gait_type = if cmd.gait == GAIT_STAIRS {
+        gait::CLIMB_STAIR
+    } else {
+        gait::TROT
+    };
     hc.velocity = [vx, vy];
     hc.yaw_speed = yaw;
-    Some(Request { cmd: hc, valid_until: Duration::from_nanos(cmd.valid_until_ns), origin: Origin::Planner })
+    Some(Request {
+        cmd: hc,
+        valid_until: Duration::from_nanos(cmd.valid_until_ns),
+        origin: Origin::Planner,
+    })
 }
 
 #[derive(serde::Serialize)]
@@ -90,9 +110,12 @@ struct FinalStats {
 pub fn run(cfg: &Config, opts: Options, shutdown: Shutdown) -> Result<(), String> {
     let node = create_node(&cfg.graph, "go1-driver").map_err(|e| e.to_string())?;
     let cmds = Inlet::<NavCmd>::open(&node, services::NAV_CMD).map_err(|e| e.to_string())?;
-    let mut states = Outlet::<RobotState>::open(&node, services::ROBOT_STATE).map_err(|e| e.to_string())?;
-    let mut events = Outlet::<PolicyEvent>::open(&node, services::POLICY_EVENTS).map_err(|e| e.to_string())?;
-    let mut link = Link::open(opts.bind, opts.robot).map_err(|e| format!("bind {}: {e}", opts.bind))?;
+    let mut states =
+        Outlet::<RobotState>::open(&node, services::ROBOT_STATE).map_err(|e| e.to_string())?;
+    let mut events =
+        Outlet::<PolicyEvent>::open(&node, services::POLICY_EVENTS).map_err(|e| e.to_string())?;
+    let mut link =
+        Link::open(opts.bind, opts.robot).map_err(|e| format!("bind {}: {e}", opts.bind))?;
     if cfg.driver.cpu >= 0 {
         if let Err(e) = rt::pin_to_cpu(cfg.driver.cpu as usize) {
             tracing::warn!(error = %e, "cannot pin the send loop");
@@ -116,7 +139,8 @@ pub fn run(cfg: &Config, opts: Options, shutdown: Shutdown) -> Result<(), String
     let mut next = start + period_ns;
     let (mut last_state, mut last_state_ns): (Option<HighState>, u64) = (None, 0);
     let mut newest_cmd: Option<NavCmd> = None;
-    let (mut link_status, mut state_seq, mut next_state_pub, mut event_seq) = (LINK_WAITING, 0u64, start, 0u64);
+    let (mut link_status, mut state_seq, mut next_state_pub, mut event_seq) =
+        (LINK_WAITING, 0u64, start, 0u64);
     let (mut overruns, mut deadman_events, mut next_log) = (0u64, 0u64, start + 10_000_000_000);
     let mut shutdown_started = false;
     loop {
@@ -144,14 +168,26 @@ pub fn run(cfg: &Config, opts: Options, shutdown: Shutdown) -> Result<(), String
             Some(_) => LINK_OK,
         };
         if status != link_status {
-            let kind = if status == LINK_LOST { EventKind::LinkLost } else { EventKind::LinkRestored };
+            let kind = if status == LINK_LOST {
+                EventKind::LinkLost
+            } else {
+                EventKind::LinkRestored
+            };
             tracing::warn!(from = link_status, to = status, "robot link status changed");
             event_seq += 1;
-            events.publish(PolicyEvent { seq: event_seq, stamp_ns: now, kind: kind as u16, text: Text64::new("go1-driver"), ..Default::default() });
+            events.publish(PolicyEvent {
+                seq: event_seq,
+                stamp_ns: now,
+                kind: kind as u16,
+                text: Text64::new("go1-driver"),
+                ..Default::default()
+            });
             link_status = status;
         }
         // A lost link means no motion is followed: the deadman stops the dog.
-        let req = newest_cmd.filter(|_| status != LINK_LOST).and_then(|c| to_request(&c, cfg.driver.level_flag));
+        let req = newest_cmd
+            .filter(|_| status != LINK_LOST)
+            .and_then(|c| to_request(&c, cfg.driver.level_flag));
         let out = sup.tick(now_d, req.as_ref());
         link.send(&out.cmd.encode());
         gaps.record_send(now);
@@ -159,9 +195,18 @@ pub fn run(cfg: &Config, opts: Options, shutdown: Shutdown) -> Result<(), String
             match ev {
                 Event::DeadmanExpired { late_by } => {
                     deadman_events += 1;
-                    tracing::info!(late_by_us = late_by.as_micros() as u64, "deadman: command expired, stopping");
+                    tracing::info!(
+                        late_by_us = late_by.as_micros() as u64,
+                        "deadman: command expired, stopping"
+                    );
                     event_seq += 1;
-                    events.publish(PolicyEvent { seq: event_seq, stamp_ns: now, kind: EventKind::Deadman as u16, text: Text64::new("deadman"), ..Default::default() });
+                    events.publish(PolicyEvent {
+                        seq: event_seq,
+                        stamp_ns: now,
+                        kind: EventKind::Deadman as u16,
+                        text: Text64::new("deadman"),
+                        ..Default::default()
+                    });
                 }
                 other => tracing::debug!(event = ?other, "supervisor"),
             }
@@ -191,10 +236,17 @@ pub fn run(cfg: &Config, opts: Options, shutdown: Shutdown) -> Result<(), String
             next = now + period_ns;
         }
     }
-    let stats = FinalStats { link: link.stats, send_gaps: gaps.summary(), overruns, deadman_events, commands_received: cmds.received() };
+    let stats = FinalStats {
+        link: link.stats,
+        send_gaps: gaps.summary(),
+        overruns,
+        deadman_events,
+        commands_received: cmds.received(),
+    };
     tracing::info!(stats = %serde_json::to_string(&stats).unwrap_or_default(), "go1-driver stopped");
     if let Some(p) = opts.stats_path {
-        std::fs::write(&p, serde_json::to_string_pretty(&stats).unwrap_or_default()).map_err(|e| format!("{p}: {e}"))?;
+        std::fs::write(&p, serde_json::to_string_pretty(&stats).unwrap_or_default())
+            .map_err(|e| format!("{p}: {e}"))?;
     }
     Ok(())
 }

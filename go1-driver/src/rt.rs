@@ -8,13 +8,20 @@ pub fn sleep_until(deadline_ns: u64) {
     };
     // SAFETY: clock_nanosleep reads the timespec; EINTR just wakes us early, the loop re-checks.
     unsafe {
-        libc::clock_nanosleep(libc::CLOCK_MONOTONIC, libc::TIMER_ABSTIME, &ts, std::ptr::null_mut());
+        libc::clock_nanosleep(
+            libc::CLOCK_MONOTONIC,
+            libc::TIMER_ABSTIME,
+            &ts,
+            std::ptr::null_mut(),
+        );
     }
 }
 
 /// Asks for SCHED_FIFO at `priority` for the calling thread; Err with the OS reason if refused.
 pub fn set_fifo(priority: i32) -> Result<(), String> {
-    let param = libc::sched_param { sched_priority: priority };
+    let param = libc::sched_param {
+        sched_priority: priority,
+    };
     // SAFETY: plain syscall on the current thread with a valid param.
     let rc = unsafe { libc::sched_setscheduler(0, libc::SCHED_FIFO, &param) };
     if rc == 0 {

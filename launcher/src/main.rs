@@ -6,6 +6,7 @@
 //! - `mfnp config check FILE` / `mfnp config defaults`.
 
 mod child;
+mod eval;
 mod supervisor;
 
 use std::process::ExitCode;
@@ -14,7 +15,8 @@ use mfnp_shared::config::Config;
 
 const USAGE: &str = "usage:
   mfnp run [--config FILE] [--prefix P]
-  mfnp eval --set val-mini|val|tune|START..END --policy NAME --out DIR [--config FILE] [--jobs N] [--limit N]
+  mfnp eval --set val-mini|val|tune|START..END --policy NAME --out DIR [--config FILE] [--jobs N] [--limit N] [--noisy]
+    policies: oracle random mfnp single-floor mfnp-no-time mfnp-no-objects mfnp-no-explored mfnp-no-llm
   mfnp contract
   mfnp config check FILE | mfnp config defaults";
 
@@ -22,6 +24,7 @@ fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
         Some("run") => supervisor::run_command(&args[1..]),
+        Some("eval") => eval::eval_command(&args[1..]),
         Some("contract") => {
             print!("{}", mfnp_shared::msg::layout::render_markdown());
             Ok(())

@@ -18,7 +18,9 @@ pub fn run_command(args: &[String]) -> Result<(), String> {
     let mut it = args.iter();
     while let Some(a) = it.next() {
         match a.as_str() {
-            "--config" | "-c" => config_path = Some(PathBuf::from(it.next().ok_or("--config needs a path")?)),
+            "--config" | "-c" => {
+                config_path = Some(PathBuf::from(it.next().ok_or("--config needs a path")?))
+            }
             "--prefix" => prefix = Some(it.next().ok_or("--prefix needs a value")?.clone()),
             other => return Err(format!("unknown argument {other:?}")),
         }
@@ -73,16 +75,27 @@ pub struct GraphStatus {
 /// Runs the graph until shutdown or until the frame source finishes (exit 0).
 pub fn run_graph(cfg: &Config, shutdown: Shutdown) -> Result<GraphStatus, String> {
     let cfg = effective_config(cfg);
-    let dir = std::env::temp_dir().join(format!("mfnp-{}-{}", cfg.graph.prefix, std::process::id()));
+    let dir =
+        std::env::temp_dir().join(format!("mfnp-{}-{}", cfg.graph.prefix, std::process::id()));
     std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let cfg_file = dir.join("config.toml");
     std::fs::write(&cfg_file, cfg.to_toml()).map_err(|e| format!("{}: {e}", cfg_file.display()))?;
     let bins = bin_dir(&cfg)?;
-    let names = if cfg.launcher.processes.is_empty() { default_processes(&cfg) } else { cfg.launcher.processes.clone() };
-    let mut children: Vec<Supervised> = names.iter().map(|n| Supervised::new(n, &bins, &cfg_file)).collect();
+    let names = if cfg.launcher.processes.is_empty() {
+        default_processes(&cfg)
+    } else {
+        cfg.launcher.processes.clone()
+    };
+    let mut children: Vec<Supervised> = names
+        .iter()
+        .map(|n| Supervised::new(n, &bins, &cfg_file))
+        .collect();
     for c in &children {
         if !c.binary.exists() {
-            return Err(format!("process binary {} not found (build with `cargo build --release`)", c.binary.display()));
+            return Err(format!(
+                "process binary {} not found (build with `cargo build --release`)",
+                c.binary.display()
+            ));
         }
     }
     let base = Duration::from_millis(cfg.launcher.restart_backoff_ms);
@@ -108,7 +121,11 @@ pub fn run_graph(cfg: &Config, shutdown: Shutdown) -> Result<GraphStatus, String
                         c.backoff = Duration::ZERO;
                         c.restarts = 0;
                     }
-                    c.backoff = if c.backoff.is_zero() { base } else { (c.backoff * 2).min(max) };
+                    c.backoff = if c.backoff.is_zero() {
+                        base
+                    } else {
+                        (c.backoff * 2).min(max)
+                    };
                     c.restarts += 1;
                     if c.restarts > cfg.launcher.max_restarts {
                         tracing::error!(process = %c.name, %status, "crashed too often, giving up");
@@ -123,7 +140,11 @@ pub fn run_graph(cfg: &Config, shutdown: Shutdown) -> Result<GraphStatus, String
                     c.next_start = Some(now + c.backoff);
                 }
             }
-            if c.child.is_none() && !c.finished && !c.gave_up && c.next_start.is_some_and(|t| now >= t) {
+            if c.child.is_none()
+                && !c.finished
+                && !c.gave_up
+                && c.next_start.is_some_and(|t| now >= t)
+            {
                 match c.start() {
                     Ok(()) => {
                         if printed {
@@ -143,16 +164,29 @@ pub fn run_graph(cfg: &Config, shutdown: Shutdown) -> Result<GraphStatus, String
         }
         std::thread::sleep(Duration::from_millis(50));
     }
-    stop_all(&mut children, Duration::from_millis(cfg.launcher.stop_timeout_ms));
+    stop_all(
+        &mut children,
+        Duration::from_millis(cfg.launcher.stop_timeout_ms),
+    );
     let _ = std::fs::remove_dir_all(&dir);
     Ok(GraphStatus { source_failed })
 }
 
 fn print_table(children: &[Supervised], cfg: &Config, cfg_file: &Path) {
-    eprintln!("mfnp: graph {:?} ({:?} mode), config {}", cfg.graph.prefix, cfg.graph.mode, cfg_file.display());
+    eprintln!(
+        "mfnp: graph {:?} ({:?} mode), config {}",
+        cfg.graph.prefix,
+        cfg.graph.mode,
+        cfg_file.display()
+    );
     eprintln!("  {:<12} {:>8}  binary", "process", "pid");
     for c in children {
-        eprintln!("  {:<12} {:>8}  {}", c.name, c.pid().unwrap_or(0), c.binary.display());
+        eprintln!(
+            "  {:<12} {:>8}  {}",
+            c.name,
+            c.pid().unwrap_or(0),
+            c.binary.display()
+        );
     }
 }
 

@@ -8,8 +8,8 @@ use std::time::Duration;
 use mfnp_shared::category;
 use mfnp_shared::config::Config;
 use mfnp_shared::msg::{
-    CameraFrame, FullMap, LocalMap, MapHeader, MapSummary as SummaryMsg, FRAME_FLAG_EPISODE_START, MAP_MAX_CHANNELS,
-    SUMMARY_MAX_CATEGORIES,
+    CameraFrame, FullMap, LocalMap, MapHeader, MapSummary as SummaryMsg, FRAME_FLAG_EPISODE_START,
+    MAP_MAX_CHANNELS, SUMMARY_MAX_CATEGORIES,
 };
 use mfnp_shared::pose::CameraPose;
 use mfnp_shared::runtime::{create_node, now_ns, Inlet, Outlet, Shutdown, Systemd};
@@ -45,7 +45,14 @@ fn channel_ids(mapper: &Mapper) -> [u8; MAP_MAX_CHANNELS] {
     ids
 }
 
-fn fill_header(h: &mut MapHeader, w: &WindowHeader, mapper: &Mapper, frame: &CameraFrame, seq: u64, now: u64) {
+fn fill_header(
+    h: &mut MapHeader,
+    w: &WindowHeader,
+    mapper: &Mapper,
+    frame: &CameraFrame,
+    seq: u64,
+    now: u64,
+) {
     let p = frame.header.pose;
     *h = MapHeader {
         seq,
@@ -76,7 +83,9 @@ fn summary_msg(mapper: &Mapper, frame: &CameraFrame, seq: u64, now: u64) -> Summ
         }
     }
     cells[category::STAIRS as usize] = s.stairs_cells;
-    let (sx, sy, sc) = s.stairs.map_or((0.0, 0.0, 0), |st| (st.centroid_x_m, st.centroid_y_m, st.cells));
+    let (sx, sy, sc) = s.stairs.map_or((0.0, 0.0, 0), |st| {
+        (st.centroid_x_m, st.centroid_y_m, st.cells)
+    });
     SummaryMsg {
         seq,
         stamp_ns: now,
@@ -98,12 +107,18 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
     params.validate()?;
     let mut mapper = Mapper::new(params.clone())?;
     if mapper.num_channels() > MAP_MAX_CHANNELS {
-        return Err(format!("{} map channels exceed the message's {MAP_MAX_CHANNELS}", mapper.num_channels()));
+        return Err(format!(
+            "{} map channels exceed the message's {MAP_MAX_CHANNELS}",
+            mapper.num_channels()
+        ));
     }
     let node = create_node(&cfg.graph, "mapper").map_err(|e| e.to_string())?;
-    let frames = Inlet::<CameraFrame>::open(&node, services::CAMERA_FRAME).map_err(|e| e.to_string())?;
-    let mut maps = Outlet::<LocalMap>::open(&node, services::MAP_SEMANTIC).map_err(|e| e.to_string())?;
-    let mut summaries = Outlet::<SummaryMsg>::open(&node, services::MAP_SUMMARY).map_err(|e| e.to_string())?;
+    let frames =
+        Inlet::<CameraFrame>::open(&node, services::CAMERA_FRAME).map_err(|e| e.to_string())?;
+    let mut maps =
+        Outlet::<LocalMap>::open(&node, services::MAP_SEMANTIC).map_err(|e| e.to_string())?;
+    let mut summaries =
+        Outlet::<SummaryMsg>::open(&node, services::MAP_SUMMARY).map_err(|e| e.to_string())?;
     let mut full = (cfg.mapper.full_map_every > 0)
         .then(|| Outlet::<FullMap>::open(&node, services::MAP_FULL))
         .transpose()
@@ -119,7 +134,9 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
             continue;
         };
         let h = frame.header;
-        if h.episode.episode_id != episode || h.flags & FRAME_FLAG_EPISODE_START != 0 && h.seq != last_frame {
+        if h.episode.episode_id != episode
+            || h.flags & FRAME_FLAG_EPISODE_START != 0 && h.seq != last_frame
+        {
             mapper = Mapper::new(params.clone())?;
             episode = h.episode.episode_id;
         }
@@ -149,21 +166,26 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
         let now = now_ns();
         seq += 1;
         let mut copy_err = None;
-        maps.publish_in_place(|m| match mapper.copy_window(&mut m.cells[..mapper.window_len()]) {
-            Ok(w) => {
-                fill_header(&mut m.header, &w, &mapper, &frame, seq, now);
-                true
-            }
-            Err(e) => {
-                copy_err = Some(e);
-                false
-            }
-        });
+        maps.publish_in_place(
+            |m| match mapper.copy_window(&mut m.cells[..mapper.window_len()]) {
+                Ok(w) => {
+                    fill_header(&mut m.header, &w, &mapper, &frame, seq, now);
+                    true
+                }
+                Err(e) => {
+                    copy_err = Some(e);
+                    false
+                }
+            },
+        );
         if let Some(e) = copy_err {
             tracing::warn!(error = %e, "window not published");
         }
         summaries.publish(summary_msg(&mapper, &frame, seq, now));
-        if let Some(out) = full.as_mut().filter(|_| seq % cfg.mapper.full_map_every as u64 == 0) {
+        if let Some(out) = full
+            .as_mut()
+            .filter(|_| seq % cfg.mapper.full_map_every as u64 == 0)
+        {
             publish_full(out, &mapper, &frame, seq, now);
         }
         if !ready {
@@ -175,9 +197,19 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
     Ok(())
 }
 
-fn publish_full(out: &mut Outlet<FullMap>, mapper: &Mapper, frame: &CameraFrame, seq: u64, now: u64) {
-    let (Some(id), Some(w)) = (mapper.current_floor(), mapper.window_header()) else { return };
-    let Some(floor) = mapper.floor(id) else { return };
+fn publish_full(
+    out: &mut Outlet<FullMap>,
+    mapper: &Mapper,
+    frame: &CameraFrame,
+    seq: u64,
+    now: u64,
+) {
+    let (Some(id), Some(w)) = (mapper.current_floor(), mapper.window_header()) else {
+        return;
+    };
+    let Some(floor) = mapper.floor(id) else {
+        return;
+    };
     let data = floor.data();
     out.publish_in_place(|m| {
         if data.len() > m.cells.len() {
@@ -187,7 +219,12 @@ fn publish_full(out: &mut Outlet<FullMap>, mapper: &Mapper, frame: &CameraFrame,
         fill_header(&mut m.header, &w, mapper, frame, seq, now);
         let n = floor.cells() as u32;
         let (ox, oy) = mapper.origin().unwrap_or((0.0, 0.0));
-        (m.header.rows, m.header.cols, m.header.origin_x, m.header.origin_y) = (n, n, ox, oy);
+        (
+            m.header.rows,
+            m.header.cols,
+            m.header.origin_x,
+            m.header.origin_y,
+        ) = (n, n, ox, oy);
         true
     });
 }

@@ -42,7 +42,13 @@ impl NoiseModel {
     }
 
     /// Applies the noise for frame `seq` in place. Changed pixels get a lower confidence.
-    pub fn apply(&mut self, seq: u64, instance: &[u16], category: &mut [u8], confidence: &mut [u8]) {
+    pub fn apply(
+        &mut self,
+        seq: u64,
+        instance: &[u16],
+        category: &mut [u8],
+        confidence: &mut [u8],
+    ) {
         if !self.cfg.enabled {
             return;
         }
@@ -61,7 +67,10 @@ impl NoiseModel {
                     1
                 } else if r < self.cfg.miss_rate + self.cfg.confusion_rate {
                     2
-                } else if r < self.cfg.miss_rate + self.cfg.confusion_rate + self.cfg.false_positive_rate {
+                } else if r < self.cfg.miss_rate
+                    + self.cfg.confusion_rate
+                    + self.cfg.false_positive_rate
+                {
                     3
                 } else {
                     0

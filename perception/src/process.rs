@@ -5,7 +5,7 @@ use std::time::Duration;
 
 use mfnp_shared::config::{Config, FrameSourceKind, RunMode};
 use mfnp_shared::msg::{CameraFrame, NavCmd, RobotState, CMD_DISCRETE};
-use mfnp_shared::runtime::{create_node, now_ns, ms_to_ns, Inlet, Outlet, Shutdown, Systemd};
+use mfnp_shared::runtime::{create_node, ms_to_ns, now_ns, Inlet, Outlet, Shutdown, Systemd};
 use mfnp_shared::services;
 
 use crate::sanitize::Sanitizer;
@@ -20,12 +20,15 @@ pub fn make_source(cfg: &Config) -> Result<Box<dyn FrameSource>, String> {
             cfg.sim.frame_rate_hz,
             cfg.task.target_id(),
         ))),
-        FrameSourceKind::Camera => Err("perception.source = \"camera\": a real RGB-D camera is not supported yet \
+        FrameSourceKind::Camera => Err(
+            "perception.source = \"camera\": a real RGB-D camera is not supported yet \
              (the extension point is the FrameSource trait in perception/src/source.rs)"
-            .into()),
-        FrameSourceKind::Simulator | FrameSourceKind::Replay => {
-            Err(format!("perception.source = {:?} is not built into this binary yet", cfg.perception.source))
-        }
+                .into(),
+        ),
+        FrameSourceKind::Simulator | FrameSourceKind::Replay => Err(format!(
+            "perception.source = {:?} is not built into this binary yet",
+            cfg.perception.source
+        )),
     }
 }
 
@@ -35,8 +38,10 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
     }
     let mut source = make_source(cfg)?;
     let node = create_node(&cfg.graph, "perception").map_err(|e| e.to_string())?;
-    let mut frames = Outlet::<CameraFrame>::open(&node, services::CAMERA_FRAME).map_err(|e| e.to_string())?;
-    let mut states = Outlet::<RobotState>::open(&node, services::ROBOT_STATE).map_err(|e| e.to_string())?;
+    let mut frames =
+        Outlet::<CameraFrame>::open(&node, services::CAMERA_FRAME).map_err(|e| e.to_string())?;
+    let mut states =
+        Outlet::<RobotState>::open(&node, services::ROBOT_STATE).map_err(|e| e.to_string())?;
     let cmds = Inlet::<NavCmd>::open(&node, services::NAV_CMD).map_err(|e| e.to_string())?;
     let mut systemd = Systemd::from_env();
     let mut sanitizer = Sanitizer::default();
@@ -60,7 +65,10 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
             }
             if !answered {
                 if now.saturating_sub(sent_at) > resend_ns {
-                    tracing::warn!(seq, "no answer for this frame; waiting on (a process may be restarting)");
+                    tracing::warn!(
+                        seq,
+                        "no answer for this frame; waiting on (a process may be restarting)"
+                    );
                     awaiting = Some((seq, now));
                 }
                 cmds.wait(Duration::from_millis(20));

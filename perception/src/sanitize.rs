@@ -43,7 +43,10 @@ impl Sanitizer {
             return Err(Drop::TimeBackwards);
         }
         let p = h.pose;
-        if ![p.x, p.y, p.z, p.yaw, p.pitch].iter().all(|v| v.is_finite()) {
+        if ![p.x, p.y, p.z, p.yaw, p.pitch]
+            .iter()
+            .all(|v| v.is_finite())
+        {
             self.stats.dropped_bad_pose += 1;
             return Err(Drop::BadPose);
         }

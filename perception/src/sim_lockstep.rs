@@ -14,20 +14,28 @@ use std::time::Duration;
 
 use mfnp_shared::config::Config;
 use mfnp_shared::msg::{
-    CameraFrame, EpisodeStep, FrameHeader, NavCmd, Pose3, RobotState, CMD_DISCRETE, FRAME_FLAG_EPISODE_START,
-    LINK_OK,
+    CameraFrame, EpisodeStep, FrameHeader, NavCmd, Pose3, RobotState, CMD_DISCRETE,
+    FRAME_FLAG_EPISODE_START, LINK_OK,
 };
 use mfnp_shared::runtime::{create_node, ms_to_ns, now_ns, Inlet, Outlet, Shutdown, Systemd};
 use mfnp_shared::services;
-use mfnp_sim::{episode, metrics, run_episode, Action, Episode, EpisodeResult, FrameMut, GoalEnv, Renderer, World};
+use mfnp_sim::{
+    episode, metrics, run_episode, Action, Episode, EpisodeResult, FrameMut, GoalEnv, Renderer,
+    World,
+};
 
 use crate::noise::NoiseModel;
 
 /// The episodes a config selects: the named set or seed range, then offset / stride / limit.
 pub fn select_episodes(cfg: &Config) -> Result<Vec<Episode>, String> {
-    let set = episode::named_set(&cfg.sim.episodes).ok_or(format!("unknown episode set {:?}", cfg.sim.episodes))?;
-    let mut eps: Vec<Episode> =
-        set.episodes.into_iter().skip(cfg.sim.offset as usize).step_by(cfg.sim.stride.max(1) as usize).collect();
+    let set = episode::named_set(&cfg.sim.episodes)
+        .ok_or(format!("unknown episode set {:?}", cfg.sim.episodes))?;
+    let mut eps: Vec<Episode> = set
+        .episodes
+        .into_iter()
+        .skip(cfg.sim.offset as usize)
+        .step_by(cfg.sim.stride.max(1) as usize)
+        .collect();
     if cfg.sim.limit > 0 {
         eps.truncate(cfg.sim.limit as usize);
     }
@@ -85,14 +93,22 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
             continue;
         }
         if world.as_ref().is_none_or(|w| w.0 != ep.building_seed) {
-            world = Some((ep.building_seed, World::generate(ep.building_seed), Vec::new()));
+            world = Some((
+                ep.building_seed,
+                World::generate(ep.building_seed),
+                Vec::new(),
+            ));
         }
         let (_, w, envs) = world.as_mut().expect("set above");
         if !envs.iter().any(|g| g.category == ep.category_id) {
             envs.push(GoalEnv::new(w, ep.category_id));
         }
-        let goals = envs.iter().find(|g| g.category == ep.category_id).expect("pushed above");
-        let episode_id = (cfg.sim.offset as usize + index * cfg.sim.stride.max(1) as usize + 1) as u32;
+        let goals = envs
+            .iter()
+            .find(|g| g.category == ep.category_id)
+            .expect("pushed above");
+        let episode_id =
+            (cfg.sim.offset as usize + index * cfg.sim.stride.max(1) as usize + 1) as u32;
         let mut aborted = false;
         let mut policy = |ctx: &mfnp_sim::StepCtx| -> Action {
             if aborted || shutdown.requested() {
@@ -107,13 +123,20 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
                 target_category: ep.category_id,
                 _pad: [0; 7],
             };
-            let flags = if ctx.step == 0 { FRAME_FLAG_EPISODE_START } else { 0 };
+            let flags = if ctx.step == 0 {
+                FRAME_FLAG_EPISODE_START
+            } else {
+                0
+            };
             let pose = ctx.agent.camera_pose();
             let mut sent_at = 0;
             loop {
                 if sent_at == 0 || now_ns() - sent_at > resend_ns {
                     if sent_at != 0 {
-                        tracing::warn!(seq, "no answer; resending the frame (a process may have restarted)");
+                        tracing::warn!(
+                            seq,
+                            "no answer; resending the frame (a process may have restarted)"
+                        );
                     }
                     let ok = ports.frames.publish_in_place(|f| {
                         f.header = FrameHeader {
@@ -141,7 +164,12 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
                             return false;
                         }
                         f.confidence[..n].fill(255);
-                        noise.apply(seq, &instance[..n], &mut f.category[..n], &mut f.confidence[..n]);
+                        noise.apply(
+                            seq,
+                            &instance[..n],
+                            &mut f.category[..n],
+                            &mut f.confidence[..n],
+                        );
                         true
                     });
                     if !ok {
@@ -152,7 +180,14 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
                     ports.states.publish(RobotState {
                         seq,
                         stamp_ns: now_ns(),
-                        pose: Pose3 { x: a.x, y: a.y, z: a.z, roll: 0.0, pitch: a.pitch, yaw: a.yaw },
+                        pose: Pose3 {
+                            x: a.x,
+                            y: a.y,
+                            z: a.z,
+                            roll: 0.0,
+                            pitch: a.pitch,
+                            yaw: a.yaw,
+                        },
                         link: LINK_OK,
                         on_stairs: u8::from(ctx.world.nav.on_stairs(a)),
                         ..RobotState::default()

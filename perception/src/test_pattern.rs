@@ -59,14 +59,25 @@ impl FrameSource for TestPattern {
                 let i = (v * w + u) as usize;
                 let r = self.intr.ray(u, v);
                 // Camera level: y down. The floor is at camera_height below the optical centre.
-                let t_floor = if r[1] > 1e-6 { self.camera_height / r[1] } else { f32::INFINITY };
+                let t_floor = if r[1] > 1e-6 {
+                    self.camera_height / r[1]
+                } else {
+                    f32::INFINITY
+                };
                 let (t, cat) = if t_floor < WALL_M {
                     (t_floor, category::FLOOR)
                 } else {
                     let x = r[0] * WALL_M;
                     let up = -r[1] * WALL_M + self.camera_height;
                     let chair = x.abs() < 0.4 && up < 0.9;
-                    (WALL_M, if chair { category::CHAIR } else { category::WALL })
+                    (
+                        WALL_M,
+                        if chair {
+                            category::CHAIR
+                        } else {
+                            category::WALL
+                        },
+                    )
                 };
                 let depth = if t <= self.intr.max_depth_m { t } else { 0.0 };
                 frame.depth[i] = depth;

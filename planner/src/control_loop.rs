@@ -9,8 +9,8 @@ use std::time::Duration;
 
 use mfnp_shared::config::{Config, RunMode};
 use mfnp_shared::msg::{
-    LocalMap, NavCmd, NavGoal, RobotState, CH_OBSTACLE, CMD_DISCRETE, CMD_STAND, CMD_VELOCITY, GAIT_STAIRS, GAIT_TROT,
-    GOAL_NONE, GOAL_STAIRS_TRAVERSE, GOAL_STOP, LINK_OK,
+    LocalMap, NavCmd, NavGoal, RobotState, CH_OBSTACLE, CMD_DISCRETE, CMD_STAND, CMD_VELOCITY,
+    GAIT_STAIRS, GAIT_TROT, GOAL_NONE, GOAL_STAIRS_TRAVERSE, GOAL_STOP, LINK_OK,
 };
 use mfnp_shared::runtime::{create_node, ms_to_ns, now_ns, Inlet, Outlet, Shutdown, Systemd};
 use mfnp_shared::services;
@@ -22,7 +22,8 @@ use crate::navigate::{GoalSpec, MapView, NavParams, Navigator};
 pub fn nav_params(cfg: &Config) -> NavParams {
     let mut p = NavParams::default();
     let res = cfg.mapper.resolution_m;
-    p.traversible.inflate_radius = ((cfg.planner.robot_radius_m + cfg.planner.clearance_m) / res).round() as usize;
+    p.traversible.inflate_radius =
+        ((cfg.planner.robot_radius_m + cfg.planner.clearance_m) / res).round() as usize;
     p.discrete.stop_radius_cells = cfg.planner.stop_radius_m / res;
     p.pursuit.stop_radius_cells = cfg.planner.stop_radius_m / res;
     p.pursuit.cell_size_m = res;
@@ -30,7 +31,9 @@ pub fn nav_params(cfg: &Config) -> NavParams {
 }
 
 pub fn goal_spec(g: &NavGoal) -> Option<GoalSpec> {
-    if matches!(g.kind, GOAL_NONE | GOAL_STOP) || !(g.x.is_finite() && g.y.is_finite() && g.radius_m.is_finite()) {
+    if matches!(g.kind, GOAL_NONE | GOAL_STOP)
+        || !(g.x.is_finite() && g.y.is_finite() && g.radius_m.is_finite())
+    {
         return None;
     }
     Some(GoalSpec {
@@ -59,14 +62,32 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
     let node = create_node(&cfg.graph, "planner").map_err(|e| e.to_string())?;
     let maps = Inlet::<LocalMap>::open(&node, services::MAP_SEMANTIC).map_err(|e| e.to_string())?;
     let goals = Inlet::<NavGoal>::open(&node, services::NAV_GOAL).map_err(|e| e.to_string())?;
-    let states = Inlet::<RobotState>::open(&node, services::ROBOT_STATE).map_err(|e| e.to_string())?;
+    let states =
+        Inlet::<RobotState>::open(&node, services::ROBOT_STATE).map_err(|e| e.to_string())?;
     let mut cmds = Outlet::<NavCmd>::open(&node, services::NAV_CMD).map_err(|e| e.to_string())?;
     let mut nav = Navigator::new(nav_params(cfg));
     let mut systemd = Systemd::from_env();
     systemd.ready();
     let result = match cfg.graph.mode {
-        RunMode::Lockstep => lockstep(cfg, &shutdown, &maps, &goals, &mut cmds, &mut nav, &mut systemd),
-        RunMode::Realtime => realtime(cfg, &shutdown, &maps, &goals, &states, &mut cmds, &mut nav, &mut systemd),
+        RunMode::Lockstep => lockstep(
+            cfg,
+            &shutdown,
+            &maps,
+            &goals,
+            &mut cmds,
+            &mut nav,
+            &mut systemd,
+        ),
+        RunMode::Realtime => realtime(
+            cfg,
+            &shutdown,
+            &maps,
+            &goals,
+            &states,
+            &mut cmds,
+            &mut nav,
+            &mut systemd,
+        ),
     };
     systemd.stopping();
     result
@@ -109,7 +130,13 @@ fn lockstep(
         let action = match (g.kind, goal_spec(&g)) {
             (GOAL_STOP, _) => Action::Stop,
             (_, Some(spec)) => {
-                let out = nav.plan_discrete(&view(m), &spec, m.header.agent_x, m.header.agent_y, m.header.agent_yaw);
+                let out = nav.plan_discrete(
+                    &view(m),
+                    &spec,
+                    m.header.agent_x,
+                    m.header.agent_y,
+                    m.header.agent_yaw,
+                );
                 if out.stuck {
                     tracing::warn!(frame, "stuck after bounded escapes");
                 }
@@ -174,14 +201,29 @@ fn realtime(
         if let Some(s) = states.latest() {
             state = Some(*s);
         }
-        let fresh_map = map.as_ref().filter(|m| t0.saturating_sub(m.header.stamp_ns) < stale_ns);
-        let link_ok = state.is_some_and(|s| s.link == LINK_OK && t0.saturating_sub(s.stamp_ns) < stale_ns);
-        let mut cmd = NavCmd { kind: CMD_STAND, gait: GAIT_TROT, ..NavCmd::default() };
+        let fresh_map = map
+            .as_ref()
+            .filter(|m| t0.saturating_sub(m.header.stamp_ns) < stale_ns);
+        let link_ok =
+            state.is_some_and(|s| s.link == LINK_OK && t0.saturating_sub(s.stamp_ns) < stale_ns);
+        let mut cmd = NavCmd {
+            kind: CMD_STAND,
+            gait: GAIT_TROT,
+            ..NavCmd::default()
+        };
         if let (Some(m), Some(g), true) = (fresh_map, goal, link_ok) {
             if let Some(spec) = goal_spec(&g) {
-                let stairs = g.kind == GOAL_STAIRS_TRAVERSE || state.is_some_and(|s| s.on_stairs != 0);
+                let stairs =
+                    g.kind == GOAL_STAIRS_TRAVERSE || state.is_some_and(|s| s.on_stairs != 0);
                 let limits = if stairs { VelocityLimits::STAIRS } else { trot };
-                let v = nav.plan_velocity(&view(m), &spec, m.header.agent_x, m.header.agent_y, m.header.agent_yaw, &limits);
+                let v = nav.plan_velocity(
+                    &view(m),
+                    &spec,
+                    m.header.agent_x,
+                    m.header.agent_y,
+                    m.header.agent_yaw,
+                    &limits,
+                );
                 if !v.reached {
                     cmd = NavCmd {
                         kind: CMD_VELOCITY,

@@ -9,7 +9,11 @@ pub struct LatencyHistogram {
 
 impl Default for LatencyHistogram {
     fn default() -> Self {
-        Self { buckets: vec![0; 1_000_001], count: 0, max_ns: 0 }
+        Self {
+            buckets: vec![0; 1_000_001],
+            count: 0,
+            max_ns: 0,
+        }
     }
 }
 

@@ -8,8 +8,8 @@ use crate::collision::{CollisionEvent, CollisionHandler, CollisionParams};
 use crate::fmm::{FastMarcher, SolveOptions, Sources};
 use crate::inflate::{build_traversible, Inflater, TraversibleParams};
 use crate::local_policy::{
-    velocity_command, Action, Decision, DiscreteParams, DiscretePolicy, Pose2, PursuitParams, VelocityCommand,
-    VelocityLimits,
+    velocity_command, Action, Decision, DiscreteParams, DiscretePolicy, Pose2, PursuitParams,
+    VelocityCommand, VelocityLimits,
 };
 
 /// The planner's view of one map window (u8 channels, row-major, rows north, columns east).
@@ -27,7 +27,10 @@ pub struct MapView<'a> {
 impl MapView<'_> {
     /// Continuous (x = col, y = row) cell coordinates of a world point.
     pub fn to_cells(&self, x: f32, y: f32) -> (f32, f32) {
-        ((x - self.origin_x) / self.resolution_m, (y - self.origin_y) / self.resolution_m)
+        (
+            (x - self.origin_x) / self.resolution_m,
+            (y - self.origin_y) / self.resolution_m,
+        )
     }
 
     fn cell_of(&self, x: f32, y: f32) -> Option<(usize, usize)> {
@@ -150,7 +153,10 @@ impl Navigator {
         self.window_marks.resize(n, 0);
         if let Some(m) = self.marks.get(&map.floor) {
             for &(ix, iy) in m.cells.keys() {
-                let (x, y) = (m.origin.0 + (ix as f32 + 0.5) * m.res, m.origin.1 + (iy as f32 + 0.5) * m.res);
+                let (x, y) = (
+                    m.origin.0 + (ix as f32 + 0.5) * m.res,
+                    m.origin.1 + (iy as f32 + 0.5) * m.res,
+                );
                 if let Some((r, c)) = map.cell_of(x, y) {
                     self.window_marks[r * map.cols + c] = 1;
                 }
@@ -160,7 +166,8 @@ impl Navigator {
             disc(&mut self.window_marks, map, bx, by, br);
         }
         let agent_cell = agent.cell();
-        let agent_rc = (agent_cell.0 >= 0 && agent_cell.1 >= 0).then_some((agent_cell.0 as usize, agent_cell.1 as usize));
+        let agent_rc = (agent_cell.0 >= 0 && agent_cell.1 >= 0)
+            .then_some((agent_cell.0 as usize, agent_cell.1 as usize));
         if build_traversible(
             &mut self.inflater,
             map.obstacle,
@@ -176,20 +183,46 @@ impl Navigator {
         {
             return false;
         }
-        if disc(&mut self.goal_mask, map, goal.x, goal.y, goal.radius_m.max(map.resolution_m)) == 0 {
+        if disc(
+            &mut self.goal_mask,
+            map,
+            goal.x,
+            goal.y,
+            goal.radius_m.max(map.resolution_m),
+        ) == 0
+        {
             return false;
         }
         let opts = SolveOptions::default();
-        self.fmm.solve(&self.trav, map.rows, map.cols, Sources::Mask(&self.goal_mask), &opts).is_ok()
+        self.fmm
+            .solve(
+                &self.trav,
+                map.rows,
+                map.cols,
+                Sources::Mask(&self.goal_mask),
+                &opts,
+            )
+            .is_ok()
     }
 
     fn pose_in(map: &MapView, x: f32, y: f32, yaw: f32) -> Pose2 {
         let (cx, cy) = map.to_cells(x, y);
-        Pose2 { x: cx, y: cy, heading: yaw }
+        Pose2 {
+            x: cx,
+            y: cy,
+            heading: yaw,
+        }
     }
 
     /// One lockstep step: the Habitat action for the agent at world (x, y, yaw).
-    pub fn plan_discrete(&mut self, map: &MapView, goal: &GoalSpec, x: f32, y: f32, yaw: f32) -> DiscreteOutcome {
+    pub fn plan_discrete(
+        &mut self,
+        map: &MapView,
+        goal: &GoalSpec,
+        x: f32,
+        y: f32,
+        yaw: f32,
+    ) -> DiscreteOutcome {
         let pose = Self::pose_in(map, x, y, yaw);
         let mut collided = false;
         if let Some((Action::MoveForward, px, py, floor)) = self.last {
@@ -198,8 +231,9 @@ impl Navigator {
                 let mut grid = std::mem::take(&mut self.mark_scratch);
                 grid.clear();
                 grid.resize(map.rows * map.cols, 0);
-                if let Ok(CollisionEvent::Collided { .. }) =
-                    self.collision.after_forward(prev, pose, &mut grid, map.rows, map.cols)
+                if let Ok(CollisionEvent::Collided { .. }) = self
+                    .collision
+                    .after_forward(prev, pose, &mut grid, map.rows, map.cols)
                 {
                     collided = true;
                     self.remember_marks(map, &grid);
@@ -208,13 +242,25 @@ impl Navigator {
             }
         }
         let decision = if self.prepare(map, goal, pose) {
-            self.policy.act(&self.fmm, &self.trav, pose, goal.stop_at_goal)
+            self.policy
+                .act(&self.fmm, &self.trav, pose, goal.stop_at_goal)
         } else {
-            Decision { action: Action::TurnLeft, stg: None, reached: false, replan: true, distance_cells: f32::INFINITY }
+            Decision {
+                action: Action::TurnLeft,
+                stg: None,
+                reached: false,
+                replan: true,
+                distance_cells: f32::INFINITY,
+            }
         };
         let action = self.collision.override_action().unwrap_or(decision.action);
         self.last = Some((action, x, y, map.floor));
-        DiscreteOutcome { action, decision, collided, stuck: self.collision.is_stuck() }
+        DiscreteOutcome {
+            action,
+            decision,
+            collided,
+            stuck: self.collision.is_stuck(),
+        }
     }
 
     /// One real-time tick: a velocity command within `limits`.
@@ -229,7 +275,10 @@ impl Navigator {
     ) -> VelocityCommand {
         let pose = Self::pose_in(map, x, y, yaw);
         if !self.prepare(map, goal, pose) {
-            return VelocityCommand { blocked: true, ..VelocityCommand::default() };
+            return VelocityCommand {
+                blocked: true,
+                ..VelocityCommand::default()
+            };
         }
         velocity_command(&self.fmm, &self.trav, pose, limits, &self.params.pursuit)
     }
@@ -242,8 +291,14 @@ impl Navigator {
         });
         for (i, _) in grid.iter().enumerate().filter(|(_, &v)| v > 0) {
             let (r, c) = (i / map.cols, i % map.cols);
-            let (wx, wy) = (map.origin_x + (c as f32 + 0.5) * map.resolution_m, map.origin_y + (r as f32 + 0.5) * map.resolution_m);
-            let key = (((wx - m.origin.0) / m.res).floor() as i32, ((wy - m.origin.1) / m.res).floor() as i32);
+            let (wx, wy) = (
+                map.origin_x + (c as f32 + 0.5) * map.resolution_m,
+                map.origin_y + (r as f32 + 0.5) * map.resolution_m,
+            );
+            let key = (
+                ((wx - m.origin.0) / m.res).floor() as i32,
+                ((wy - m.origin.1) / m.res).floor() as i32,
+            );
             m.cells.insert(key, ());
         }
     }
@@ -253,8 +308,14 @@ impl Navigator {
 fn disc(mask: &mut [u8], map: &MapView, x: f32, y: f32, radius: f32) -> usize {
     let (cx, cy) = map.to_cells(x, y);
     let rc = radius / map.resolution_m;
-    let (r0, r1) = ((cy - rc).floor().max(0.0) as usize, ((cy + rc).ceil().max(0.0) as usize).min(map.rows));
-    let (c0, c1) = ((cx - rc).floor().max(0.0) as usize, ((cx + rc).ceil().max(0.0) as usize).min(map.cols));
+    let (r0, r1) = (
+        (cy - rc).floor().max(0.0) as usize,
+        ((cy + rc).ceil().max(0.0) as usize).min(map.rows),
+    );
+    let (c0, c1) = (
+        (cx - rc).floor().max(0.0) as usize,
+        ((cx + rc).ceil().max(0.0) as usize).min(map.cols),
+    );
     let mut n = 0;
     for r in r0..r1 {
         for c in c0..c1 {

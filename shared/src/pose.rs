@@ -15,7 +15,9 @@ pub struct CameraPose {
 
 impl CameraPose {
     pub fn is_finite(&self) -> bool {
-        [self.x, self.y, self.z, self.yaw, self.pitch].iter().all(|v| v.is_finite())
+        [self.x, self.y, self.z, self.yaw, self.pitch]
+            .iter()
+            .all(|v| v.is_finite())
     }
 
     /// World direction of a camera-frame vector (x right, y down, z forward).
@@ -56,20 +58,39 @@ mod tests {
 
     #[test]
     fn forward_and_pitch() {
-        let p = CameraPose { x: 1.0, y: 2.0, z: 0.88, yaw: std::f32::consts::FRAC_PI_2, pitch: 0.0 };
+        let p = CameraPose {
+            x: 1.0,
+            y: 2.0,
+            z: 0.88,
+            yaw: std::f32::consts::FRAC_PI_2,
+            pitch: 0.0,
+        };
         let w = p.to_world([0.0, 0.0, 2.0]);
-        assert!((w[0] - 1.0).abs() < 1e-5 && (w[1] - 4.0).abs() < 1e-5 && (w[2] - 0.88).abs() < 1e-5);
+        assert!(
+            (w[0] - 1.0).abs() < 1e-5 && (w[1] - 4.0).abs() < 1e-5 && (w[2] - 0.88).abs() < 1e-5
+        );
         // Pixel right of centre lands to the right of the heading (east when facing north).
         let r = p.rotate_to_world([1.0, 0.0, 0.0]);
         assert!(r[0] > 0.99);
         // Looking down 30 deg: the forward ray drops.
-        let d = CameraPose { pitch: -30f32.to_radians(), ..p }.rotate_to_world([0.0, 0.0, 1.0]);
+        let d = CameraPose {
+            pitch: -30f32.to_radians(),
+            ..p
+        }
+        .rotate_to_world([0.0, 0.0, 1.0]);
         assert!((d[2] + 0.5).abs() < 1e-5);
         // The image's down axis points down when level, and forward-down when looking down.
         let down = p.rotate_to_world([0.0, 1.0, 0.0]);
         assert!((down[2] + 1.0).abs() < 1e-5, "{down:?}");
-        let down_pitched = CameraPose { pitch: -30f32.to_radians(), ..p }.rotate_to_world([0.0, 1.0, 0.0]);
-        assert!(down_pitched[2] < -0.8 && down_pitched[1] < -0.4, "{down_pitched:?}");
+        let down_pitched = CameraPose {
+            pitch: -30f32.to_radians(),
+            ..p
+        }
+        .rotate_to_world([0.0, 1.0, 0.0]);
+        assert!(
+            down_pitched[2] < -0.8 && down_pitched[1] < -0.4,
+            "{down_pitched:?}"
+        );
         assert!((wrap_angle(3.0 * std::f32::consts::PI) - std::f32::consts::PI).abs() < 1e-5);
     }
 }

@@ -49,13 +49,22 @@ pub const MAP_FULL: PubSubSpec = spec("mfnp/map/full", 2, 1);
 /// `MapSummary` from mapper to decider.
 pub const MAP_SUMMARY: PubSubSpec = spec("mfnp/map/summary", 4, 1);
 /// `RobotState` from go1-driver (or the simulator source in lockstep) to everyone.
-pub const ROBOT_STATE: PubSubSpec = PubSubSpec { buffer: 4, ..spec("mfnp/robot/state", 8, 1) };
+pub const ROBOT_STATE: PubSubSpec = PubSubSpec {
+    buffer: 4,
+    ..spec("mfnp/robot/state", 8, 1)
+};
 /// `NavGoal` from decider to planner.
 pub const NAV_GOAL: PubSubSpec = spec("mfnp/nav/goal", 4, 1);
 /// `NavCmd` from planner to go1-driver (real time) or the simulator source (lockstep).
-pub const NAV_CMD: PubSubSpec = PubSubSpec { buffer: 2, ..spec("mfnp/nav/cmd", 4, 0) };
+pub const NAV_CMD: PubSubSpec = PubSubSpec {
+    buffer: 2,
+    ..spec("mfnp/nav/cmd", 4, 0)
+};
 /// `PolicyEvent`s; a deeper queue because events must not be lost.
-pub const POLICY_EVENTS: PubSubSpec = PubSubSpec { buffer: 64, ..spec("mfnp/policy/events", 4, 0) };
+pub const POLICY_EVENTS: PubSubSpec = PubSubSpec {
+    buffer: 64,
+    ..spec("mfnp/policy/events", 4, 0)
+};
 
 pub const ALL: [PubSubSpec; 8] = [
     CAMERA_FRAME,

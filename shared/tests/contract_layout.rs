@@ -22,7 +22,11 @@ fn fields_do_not_overlap_and_fill_the_type() {
             assert!(f.offset >= end, "{}.{} overlaps", l.type_name, f.name);
             end = f.offset + f.size;
         }
-        assert!(end <= l.size && l.size - end < l.align, "{} has unlisted bytes", l.type_name);
+        assert!(
+            end <= l.size && l.size - end < l.align,
+            "{} has unlisted bytes",
+            l.type_name
+        );
         // No implicit padding: every gap is an explicit `_pad` field, so ctypes sees the same.
         let listed: usize = l.fields.iter().map(|f| f.size).sum();
         assert_eq!(listed, l.size, "{} has implicit padding", l.type_name);

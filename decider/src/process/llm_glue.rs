@@ -9,7 +9,11 @@ use mfnp_shared::config::{LlmConfig, ServerKind as CfgKind};
 use crate::llm::{ApiKey, ClientConfig, LlmWorker, ServerKind};
 
 pub fn client_config(c: &LlmConfig, vlm: bool) -> Result<ClientConfig, String> {
-    let base = if vlm { ClientConfig::vlm(&c.url, &c.model) } else { ClientConfig::llm(&c.url, &c.model) };
+    let base = if vlm {
+        ClientConfig::vlm(&c.url, &c.model)
+    } else {
+        ClientConfig::llm(&c.url, &c.model)
+    };
     let mut api_key = ApiKey::from_env(&c.api_key_env);
     if !c.api_key_file.is_empty() && std::env::var_os(&c.api_key_env).is_none() {
         api_key = ApiKey::from_file(std::path::Path::new(&c.api_key_file))
@@ -37,5 +41,7 @@ pub fn spawn(name: &str, c: &LlmConfig, vlm: bool) -> Result<Option<LlmWorker>, 
         return Ok(None);
     }
     let cfg = client_config(c, vlm)?;
-    LlmWorker::spawn(name, cfg).map(Some).map_err(|e| format!("cannot start the {name} worker: {e}"))
+    LlmWorker::spawn(name, cfg)
+        .map(Some)
+        .map_err(|e| format!("cannot start the {name} worker: {e}"))
 }

@@ -43,12 +43,18 @@ impl<'a> MapWindow<'a> {
     pub fn cell(&self, p: Point2) -> Option<(usize, usize)> {
         let c = ((p.x - self.origin_x) / self.resolution_m).floor();
         let r = ((p.y - self.origin_y) / self.resolution_m).floor();
-        (c >= 0.0 && r >= 0.0 && (c as usize) < self.cols && (r as usize) < self.rows).then(|| (r as usize, c as usize))
+        (c >= 0.0 && r >= 0.0 && (c as usize) < self.cols && (r as usize) < self.rows)
+            .then(|| (r as usize, c as usize))
     }
 }
 
 /// Cells of the target channel with at least `min_points`, and the one nearest the agent.
-pub fn target_cells(w: &MapWindow, target: u8, min_points: u8, agent: Point2) -> Option<(u32, Point2)> {
+pub fn target_cells(
+    w: &MapWindow,
+    target: u8,
+    min_points: u8,
+    agent: Point2,
+) -> Option<(u32, Point2)> {
     let plane = w.plane(w.channel_of(target)?);
     let (mut n, mut best) = (0u32, None::<(f32, Point2)>);
     for (i, &v) in plane.iter().enumerate() {
@@ -67,32 +73,66 @@ pub fn target_cells(w: &MapWindow, target: u8, min_points: u8, agent: Point2) ->
 /// The flight as mapped: entrance = the stair cell nearest the agent, far end = the stair cell
 /// farthest from the entrance, pushed a little beyond so the agent walks off the top (or
 /// bottom). The direction is a guess the map cannot make: up from the start floor, down above it.
-pub fn stair_region(w: &MapWindow, min_points: u8, agent: Point2, floor: i32) -> Option<StairRegion> {
+pub fn stair_region(
+    w: &MapWindow,
+    min_points: u8,
+    agent: Point2,
+    floor: i32,
+) -> Option<StairRegion> {
     let plane = w.plane(w.channel_of(category::STAIRS)?);
-    let pts: Vec<Point2> =
-        plane.iter().enumerate().filter(|(_, &v)| v >= min_points).map(|(i, _)| w.world(i / w.cols, i % w.cols)).collect();
+    let pts: Vec<Point2> = plane
+        .iter()
+        .enumerate()
+        .filter(|(_, &v)| v >= min_points)
+        .map(|(i, _)| w.world(i / w.cols, i % w.cols))
+        .collect();
     if pts.len() < 10 {
         return None;
     }
-    let entrance = *pts.iter().min_by(|a, b| a.dist(agent).total_cmp(&b.dist(agent)))?;
-    let far = *pts.iter().max_by(|a, b| a.dist(entrance).total_cmp(&b.dist(entrance)))?;
+    let entrance = *pts
+        .iter()
+        .min_by(|a, b| a.dist(agent).total_cmp(&b.dist(agent)))?;
+    let far = *pts
+        .iter()
+        .max_by(|a, b| a.dist(entrance).total_cmp(&b.dist(entrance)))?;
     let (sx, sy) = pts.iter().fold((0.0, 0.0), |(x, y), p| (x + p.x, y + p.y));
     let centroid = Point2::new(sx / pts.len() as f32, sy / pts.len() as f32);
     let len = far.dist(entrance).max(1e-3);
     let beyond = 0.8;
-    let far_end = Point2::new(far.x + (far.x - entrance.x) / len * beyond, far.y + (far.y - entrance.y) / len * beyond);
-    let direction = if floor <= 0 { Direction::Up } else { Direction::Down };
-    Some(StairRegion { direction, centroid, entrance, far_end })
+    let far_end = Point2::new(
+        far.x + (far.x - entrance.x) / len * beyond,
+        far.y + (far.y - entrance.y) / len * beyond,
+    );
+    let direction = if floor <= 0 {
+        Direction::Up
+    } else {
+        Direction::Down
+    };
+    Some(StairRegion {
+        direction,
+        centroid,
+        entrance,
+        far_end,
+    })
 }
 
 /// Objects (id, cells) and the explored fraction in a square of `half` cells around (r, c).
-pub fn surroundings(w: &MapWindow, r: usize, c: usize, half: usize, min_points: u8) -> (Vec<(u8, u32)>, f32) {
+pub fn surroundings(
+    w: &MapWindow,
+    r: usize,
+    c: usize,
+    half: usize,
+    min_points: u8,
+) -> (Vec<(u8, u32)>, f32) {
     let (r0, r1) = (r.saturating_sub(half), (r + half + 1).min(w.rows));
     let (c0, c1) = (c.saturating_sub(half), (c + half + 1).min(w.cols));
     let explored = w.plane(1);
     let mut seen = 0u32;
     for rr in r0..r1 {
-        seen += explored[rr * w.cols + c0..rr * w.cols + c1].iter().filter(|&&v| v > 0).count() as u32;
+        seen += explored[rr * w.cols + c0..rr * w.cols + c1]
+            .iter()
+            .filter(|&&v| v > 0)
+            .count() as u32;
     }
     let area = ((r1 - r0) * (c1 - c0)).max(1) as f32;
     let mut objects = Vec::new();
@@ -104,7 +144,10 @@ pub fn surroundings(w: &MapWindow, r: usize, c: usize, half: usize, min_points: 
         let plane = w.plane(ch);
         let mut n = 0u32;
         for rr in r0..r1 {
-            n += plane[rr * w.cols + c0..rr * w.cols + c1].iter().filter(|&&v| v >= min_points).count() as u32;
+            n += plane[rr * w.cols + c0..rr * w.cols + c1]
+                .iter()
+                .filter(|&&v| v >= min_points)
+                .count() as u32;
         }
         if n > 0 {
             objects.push((id, n));

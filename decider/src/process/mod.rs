@@ -31,16 +31,23 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
     let llm_floor = llm_glue::spawn("llm-floor", &cfg.decider.llm, false)?;
     let vlm = llm_glue::spawn("vlm", &cfg.decider.vlm, true)?;
     if llm.is_none() {
-        tracing::info!("no LLM configured: candidates and P_LLM come from the embedded co-occurrence prior");
+        tracing::info!(
+            "no LLM configured: candidates and P_LLM come from the embedded co-occurrence prior"
+        );
     }
     let mut policy = Policy::new(PolicyConfig::from_config(cfg, vlm.is_some()));
     let node = create_node(&cfg.graph, "decider").map_err(|e| e.to_string())?;
     let maps = Inlet::<LocalMap>::open(&node, services::MAP_SEMANTIC).map_err(|e| e.to_string())?;
-    let summaries = Inlet::<MapSummary>::open(&node, services::MAP_SUMMARY).map_err(|e| e.to_string())?;
-    let states = Inlet::<RobotState>::open(&node, services::ROBOT_STATE).map_err(|e| e.to_string())?;
-    let frames = Inlet::<CameraFrame>::open(&node, services::CAMERA_FRAME).map_err(|e| e.to_string())?;
-    let mut goals = Outlet::<NavGoal>::open(&node, services::NAV_GOAL).map_err(|e| e.to_string())?;
-    let mut events = Outlet::<PolicyEvent>::open(&node, services::POLICY_EVENTS).map_err(|e| e.to_string())?;
+    let summaries =
+        Inlet::<MapSummary>::open(&node, services::MAP_SUMMARY).map_err(|e| e.to_string())?;
+    let states =
+        Inlet::<RobotState>::open(&node, services::ROBOT_STATE).map_err(|e| e.to_string())?;
+    let frames =
+        Inlet::<CameraFrame>::open(&node, services::CAMERA_FRAME).map_err(|e| e.to_string())?;
+    let mut goals =
+        Outlet::<NavGoal>::open(&node, services::NAV_GOAL).map_err(|e| e.to_string())?;
+    let mut events =
+        Outlet::<PolicyEvent>::open(&node, services::POLICY_EVENTS).map_err(|e| e.to_string())?;
     let mut systemd = Systemd::from_env();
     let default_target = cfg.task.target_id();
     let mut map: Option<Received<LocalMap>> = None;
@@ -67,7 +74,11 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
             maps.wait(Duration::from_millis(5));
             continue;
         }
-        let target = if h.episode.target_category != 0 { h.episode.target_category } else { default_target };
+        let target = if h.episode.target_category != 0 {
+            h.episode.target_category
+        } else {
+            default_target
+        };
         let window = MapWindow {
             cells: &m.cells[..h.channels as usize * h.plane()],
             rows: h.rows as usize,
@@ -99,14 +110,18 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
             on_stairs: state.is_some_and(|st| st.on_stairs != 0),
         });
         if let (Some(w), Some((set_id, cands))) = (&llm, &out.llm_candidates) {
-            let elig = crate::candidates::eligible(&crate::candidates::SelectorConfig::default(), cands);
+            let elig =
+                crate::candidates::eligible(&crate::candidates::SelectorConfig::default(), cands);
             if !elig.is_empty() {
                 let _ = w.try_submit(*set_id, prompts::frontier_query(target, &elig));
             }
             if let Some(r) = w.try_recv(*set_id) {
                 if let Ok(Answer::Choice(i)) = r.result {
                     if let Some(c) = elig.get(i as usize) {
-                        policy.set_llm_pick(LlmPick { set_id: *set_id, candidate_id: c.id });
+                        policy.set_llm_pick(LlmPick {
+                            set_id: *set_id,
+                            candidate_id: c.id,
+                        });
                     }
                 }
             }
@@ -132,7 +147,8 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
             // Copy the RGB out of shared memory before the (slow) encoding and the request.
             if let Some(f) = frames.latest() {
                 let n = f.pixels();
-                let png = crate::llm::png::encode_rgb(f.header.width, f.header.height, &f.rgb[..3 * n]);
+                let png =
+                    crate::llm::png::encode_rgb(f.header.width, f.header.height, &f.rgb[..3 * n]);
                 if let Some(img) = png.and_then(ImageData::from_encoded) {
                     let _ = w.try_submit(check, prompts::target_check_query(target, img));
                 }
@@ -146,7 +162,9 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
                     Ok(Answer::Probability { p_yes, .. }) => {
                         policy.vlm_answer(step, check, p_yes);
                     }
-                    other => tracing::warn!(result = ?other, "VLM check without a probability; the detector decides on its own"),
+                    other => {
+                        tracing::warn!(result = ?other, "VLM check without a probability; the detector decides on its own")
+                    }
                 }
             }
         }
@@ -171,7 +189,11 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
         });
         for e in out.events {
             event_seq += 1;
-            tracing::info!(episode = h.episode.episode_id, step, kind = ?e.kind, values = ?&e.values[..], text = %e.text, "policy event");
+            if e.kind == mfnp_shared::msg::EventKind::GoalChanged {
+                tracing::debug!(episode = h.episode.episode_id, step, values = ?&e.values[..3], "goal changed");
+            } else {
+                tracing::info!(episode = h.episode.episode_id, step, kind = ?e.kind, values = ?&e.values[..], text = %e.text, "policy event");
+            }
             events.publish(PolicyEvent {
                 seq: event_seq,
                 stamp_ns: now,

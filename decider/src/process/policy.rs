@@ -7,7 +7,8 @@ use mfnp_planner::frontier::{frontier_candidates, FrontierParams, FrontierScratc
 use mfnp_shared::category;
 use mfnp_shared::config::Config;
 use mfnp_shared::msg::{
-    EventKind, MapSummary, GOAL_EXPLORE, GOAL_NONE, GOAL_OBJECT, GOAL_STAIRS_ENTRY, GOAL_STAIRS_TRAVERSE,
+    EventKind, MapSummary, GOAL_EXPLORE, GOAL_NONE, GOAL_OBJECT, GOAL_STAIRS_ENTRY,
+    GOAL_STAIRS_TRAVERSE,
 };
 
 use super::map_features::{stair_region, surroundings, target_cells, MapWindow};
@@ -58,7 +59,11 @@ impl PolicyConfig {
             beta: d.beta,
             threshold: d.confirm_threshold,
             // Without a VLM there is nothing to wait for: decide on the segmentation at once.
-            vlm_wait_steps: if vlm { TargetConfig::default().vlm_wait_steps } else { 0 },
+            vlm_wait_steps: if vlm {
+                TargetConfig::default().vlm_wait_steps
+            } else {
+                0
+            },
             ..TargetConfig::default()
         };
         Self {
@@ -74,7 +79,8 @@ impl PolicyConfig {
             frontier: FrontierParams {
                 alpha: d.alpha,
                 cell_size_m: cfg.mapper.resolution_m,
-                obstacle_radius: ((cfg.planner.robot_radius_m) / cfg.mapper.resolution_m).round() as usize,
+                obstacle_radius: ((cfg.planner.robot_radius_m) / cfg.mapper.resolution_m).round()
+                    as usize,
                 ..FrontierParams::default()
             },
             replan_every: d.replan_every,
@@ -146,7 +152,11 @@ fn event(kind: EventKind, values: &[f32], text: impl Into<String>) -> EventOut {
     for (d, s) in v.iter_mut().zip(values) {
         *d = *s;
     }
-    EventOut { kind, values: v, text: text.into() }
+    EventOut {
+        kind,
+        values: v,
+        text: text.into(),
+    }
 }
 
 impl Policy {
@@ -197,22 +207,36 @@ impl Policy {
         let step = inp.step;
 
         // 1. The target, confirmed by the VLM where one is configured.
-        let evidence = target_cells(&inp.map, inp.target, self.cfg.min_points, inp.agent).map(|(cells, point)| {
-            TargetEvidence { cells, point, p_seg: 1.0 }
-        });
+        let evidence = target_cells(&inp.map, inp.target, self.cfg.min_points, inp.agent).map(
+            |(cells, point)| TargetEvidence {
+                cells,
+                point,
+                p_seg: 1.0,
+            },
+        );
         self.detector.update(step, evidence);
         for ev in self.detector.drain_events() {
             match ev {
-                TargetEvent::RequestVlmCheck { check_id, point, .. } => {
+                TargetEvent::RequestVlmCheck {
+                    check_id, point, ..
+                } => {
                     vlm_check = Some(check_id);
-                    events.push(event(EventKind::TargetDetected, &[point.x, point.y], category::name(inp.target)));
+                    events.push(event(
+                        EventKind::TargetDetected,
+                        &[point.x, point.y],
+                        category::name(inp.target),
+                    ));
                 }
-                TargetEvent::Confirmed { point, c, p_vlm, .. } => events.push(event(
+                TargetEvent::Confirmed {
+                    point, c, p_vlm, ..
+                } => events.push(event(
                     EventKind::TargetConfirmed,
                     &[point.x, point.y, c, p_vlm.unwrap_or(-1.0)],
                     category::name(inp.target),
                 )),
-                TargetEvent::Rejected { point, c, p_vlm, .. } => events.push(event(
+                TargetEvent::Rejected {
+                    point, c, p_vlm, ..
+                } => events.push(event(
                     EventKind::TargetRejected,
                     &[point.x, point.y, c, p_vlm.unwrap_or(-1.0)],
                     category::name(inp.target),
@@ -232,17 +256,34 @@ impl Policy {
         }
 
         // 2. Between floors: the inter-floor state machine owns the goal.
-        let floor_goal = self.inter.update(FloorObservation { step, floor: inp.floor, on_stairs: inp.on_stairs });
+        let floor_goal = self.inter.update(FloorObservation {
+            step,
+            floor: inp.floor,
+            on_stairs: inp.on_stairs,
+        });
         self.drain_floor_events(&mut events);
         let region = stair_region(&inp.map, self.cfg.min_points, inp.agent, inp.floor);
         match floor_goal {
             FloorGoal::StairEntrance(p) => {
-                let goal = GoalOut { kind: GOAL_STAIRS_ENTRY, point: p, radius_m: 0.3, stop_at_goal: false, block: None, epoch: 0 };
+                let goal = GoalOut {
+                    kind: GOAL_STAIRS_ENTRY,
+                    point: p,
+                    radius_m: 0.3,
+                    stop_at_goal: false,
+                    block: None,
+                    epoch: 0,
+                };
                 return self.finish(goal, events, vlm_check, llm_candidates);
             }
             FloorGoal::StairFarEnd(p) => {
                 // The flight reveals itself as the agent climbs: aim at the farthest stair seen.
-                let far = region.map_or(p, |r| if r.far_end.dist(inp.agent) > p.dist(inp.agent) { r.far_end } else { p });
+                let far = region.map_or(p, |r| {
+                    if r.far_end.dist(inp.agent) > p.dist(inp.agent) {
+                        r.far_end
+                    } else {
+                        p
+                    }
+                });
                 let goal = GoalOut {
                     kind: GOAL_STAIRS_TRAVERSE,
                     point: far,
@@ -263,11 +304,19 @@ impl Policy {
             let seen = CategorySet::from_ids(
                 (0..category::NUM_OBJECTS as u8)
                     .map(|k| category::OBJECT_BASE + k)
-                    .filter(|&id| inp.summary.category_cells.get(id as usize).is_some_and(|&n| n > 0)),
+                    .filter(|&id| {
+                        inp.summary
+                            .category_cells
+                            .get(id as usize)
+                            .is_some_and(|&n| n > 0)
+                    }),
             );
             let (p_llm, p_source) = match self.llm_floor_p {
                 Some(p) => (p, PSource::Llm),
-                None => (crate::prior::floor_change_prior(inp.target, seen), PSource::Prior),
+                None => (
+                    crate::prior::floor_change_prior(inp.target, seen),
+                    PSource::Prior,
+                ),
             };
             let decision = self.cfg.stair.evaluate(&StairInputs {
                 step,
@@ -284,12 +333,22 @@ impl Policy {
                 events.push(event(
                     EventKind::StairDecision,
                     &[t.n, c[0], c[1], c[2], c[3], t.threshold, t.f_t, t.e_t],
-                    format!("N={:.3} objects {}/{} P={:.2} {:?}", t.n, t.objects_seen, t.objects_total, t.p_llm, t.p_source),
+                    format!(
+                        "N={:.3} objects {}/{} P={:.2} {:?}",
+                        t.n, t.objects_seen, t.objects_total, t.p_llm, t.p_source
+                    ),
                 ));
                 if let Some(r) = region {
                     if self.inter.request_floor_change(step, inp.floor, r) {
                         self.drain_floor_events(&mut events);
-                        let goal = GoalOut { kind: GOAL_STAIRS_ENTRY, point: r.entrance, radius_m: 0.3, stop_at_goal: false, block: None, epoch: 0 };
+                        let goal = GoalOut {
+                            kind: GOAL_STAIRS_ENTRY,
+                            point: r.entrance,
+                            radius_m: 0.3,
+                            stop_at_goal: false,
+                            block: None,
+                            epoch: 0,
+                        };
                         return self.finish(goal, events, vlm_check, llm_candidates);
                     }
                     self.drain_floor_events(&mut events);
@@ -305,28 +364,69 @@ impl Policy {
             self.goal_step = step;
         }
         let goal = match self.explore_goal {
-            Some(p) => GoalOut { kind: GOAL_EXPLORE, point: p, radius_m: self.cfg.explore_radius_m, stop_at_goal: false, block: None, epoch: 0 },
-            None => GoalOut { kind: GOAL_NONE, point: inp.agent, radius_m: 0.0, stop_at_goal: false, block: None, epoch: 0 },
+            Some(p) => GoalOut {
+                kind: GOAL_EXPLORE,
+                point: p,
+                radius_m: self.cfg.explore_radius_m,
+                stop_at_goal: false,
+                block: None,
+                epoch: 0,
+            },
+            None => GoalOut {
+                kind: GOAL_NONE,
+                point: inp.agent,
+                radius_m: 0.0,
+                stop_at_goal: false,
+                block: None,
+                epoch: 0,
+            },
         };
         self.finish(goal, events, vlm_check, llm_candidates)
     }
 
-    fn pick_frontier(&mut self, inp: &StepInput, llm_out: &mut Option<(u64, Vec<Candidate>)>) -> Option<Point2> {
+    fn pick_frontier(
+        &mut self,
+        inp: &StepInput,
+        llm_out: &mut Option<(u64, Vec<Candidate>)>,
+    ) -> Option<Point2> {
         let w = &inp.map;
         let agent = w.cell(inp.agent)?;
-        let res = frontier_candidates(w.plane(0), w.plane(1), w.rows, w.cols, agent, &self.cfg.frontier, &mut self.scratch).ok()?;
+        let res = frontier_candidates(
+            w.plane(0),
+            w.plane(1),
+            w.rows,
+            w.cols,
+            agent,
+            &self.cfg.frontier,
+            &mut self.scratch,
+        )
+        .ok()?;
         let cands: Vec<Candidate> = res
             .candidates
             .iter()
             .enumerate()
             .map(|(i, c)| {
-                let (objects, explored_fraction) = surroundings(w, c.row, c.col, self.cfg.surroundings_half, self.cfg.min_points);
-                Candidate { id: i as u32, point: w.world(c.row, c.col), score: c.score, objects, explored_fraction }
+                let (objects, explored_fraction) = surroundings(
+                    w,
+                    c.row,
+                    c.col,
+                    self.cfg.surroundings_half,
+                    self.cfg.min_points,
+                );
+                Candidate {
+                    id: i as u32,
+                    point: w.world(c.row, c.col),
+                    score: c.score,
+                    objects,
+                    explored_fraction,
+                }
             })
             .collect();
         self.set_id += 1;
         let pick = self.llm_pick.take();
-        let sel = self.selector.select(inp.step, inp.agent, inp.target, self.set_id, &cands, pick);
+        let sel = self
+            .selector
+            .select(inp.step, inp.agent, inp.target, self.set_id, &cands, pick);
         if !cands.is_empty() {
             *llm_out = Some((self.set_id, cands));
         }
@@ -340,22 +440,47 @@ impl Policy {
     fn drain_floor_events(&mut self, events: &mut Vec<EventOut>) {
         use crate::inter_floor::EventKind as K;
         for ev in self.inter.drain_events() {
-            if let K::BlockEntrance { point, radius_m, .. } = ev.kind {
+            if let K::BlockEntrance {
+                point, radius_m, ..
+            } = ev.kind
+            {
                 self.block = Some((point, radius_m));
             }
-            events.push(event(EventKind::InterFloorTransition, &[ev.step as f32], format!("{:?}", ev.kind)));
+            events.push(event(
+                EventKind::InterFloorTransition,
+                &[ev.step as f32],
+                format!("{:?}", ev.kind),
+            ));
         }
     }
 
-    fn finish(&mut self, mut goal: GoalOut, events: Vec<EventOut>, vlm_check: Option<u64>, llm_candidates: Option<(u64, Vec<Candidate>)>) -> StepOutput {
+    fn finish(
+        &mut self,
+        mut goal: GoalOut,
+        events: Vec<EventOut>,
+        vlm_check: Option<u64>,
+        llm_candidates: Option<(u64, Vec<Candidate>)>,
+    ) -> StepOutput {
         let key = (goal.kind, goal.point);
         let mut events = events;
-        if self.last_goal.is_none_or(|(k, p)| k != key.0 || p.dist(key.1) > 0.3) {
+        if self
+            .last_goal
+            .is_none_or(|(k, p)| k != key.0 || p.dist(key.1) > 0.3)
+        {
             self.epoch += 1;
             self.last_goal = Some(key);
-            events.push(event(EventKind::GoalChanged, &[goal.kind as f32, goal.point.x, goal.point.y], ""));
+            events.push(event(
+                EventKind::GoalChanged,
+                &[goal.kind as f32, goal.point.x, goal.point.y],
+                "",
+            ));
         }
         goal.epoch = self.epoch;
-        StepOutput { goal, events, vlm_check, llm_candidates }
+        StepOutput {
+            goal,
+            events,
+            vlm_check,
+            llm_candidates,
+        }
     }
 }

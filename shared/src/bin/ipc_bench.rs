@@ -24,11 +24,23 @@ const PING: &str = "bench/ping";
 const PONG: &str = "bench/pong";
 
 fn spec(name: &'static str) -> PubSubSpec {
-    PubSubSpec { name, max_publishers: 1, max_subscribers: 1, buffer: 1, borrowed: 1, history: 0, loaned: 1 }
+    PubSubSpec {
+        name,
+        max_publishers: 1,
+        max_subscribers: 1,
+        buffer: 1,
+        borrowed: 1,
+        history: 0,
+        loaned: 1,
+    }
 }
 
 fn graph(prefix: &str) -> GraphConfig {
-    GraphConfig { prefix: prefix.into(), root_path: format!("/tmp/mfnp-bench-{prefix}/"), ..GraphConfig::default() }
+    GraphConfig {
+        prefix: prefix.into(),
+        root_path: format!("/tmp/mfnp-bench-{prefix}/"),
+        ..GraphConfig::default()
+    }
 }
 
 trait Stamped: PlainData {
@@ -67,7 +79,10 @@ fn recv_seq<T: Stamped>(inlet: &Inlet<T>, ws: Option<&WaitSet<ipc::Service>>) ->
             return s.seq();
         }
         if let Some(ws) = ws {
-            let _ = ws.wait_and_process_once_with_timeout(|_| CallbackProgression::Stop, Duration::from_millis(100));
+            let _ = ws.wait_and_process_once_with_timeout(
+                |_| CallbackProgression::Stop,
+                Duration::from_millis(100),
+            );
             inlet.drain_wakeups();
         } else {
             std::hint::spin_loop();
@@ -79,7 +94,10 @@ fn echo_ipc<T: Stamped>(prefix: &str, iterations: usize, waitset: bool) {
     let node = create_node(&graph(prefix), "echo").expect("node");
     let inlet = Inlet::<T>::open(&node, spec(PING)).expect("ping inlet");
     let mut ack = Outlet::<u64>::open(&node, spec(PONG)).expect("pong outlet");
-    let ws = WaitSetBuilder::new().signal_handling_mode(SignalHandlingMode::Disabled).create::<ipc::Service>().expect("waitset");
+    let ws = WaitSetBuilder::new()
+        .signal_handling_mode(SignalHandlingMode::Disabled)
+        .create::<ipc::Service>()
+        .expect("waitset");
     let _guard = ws.attach_notification(inlet.listener()).expect("attach");
     for _ in 0..iterations {
         let seq = recv_seq(&inlet, waitset.then_some(&ws));
@@ -91,7 +109,10 @@ fn ping_ipc<T: Stamped>(prefix: &str, iterations: usize, waitset: bool) -> Vec<f
     let node = create_node(&graph(prefix), "ping").expect("node");
     let mut out = Outlet::<T>::open(&node, spec(PING)).expect("ping outlet");
     let ack = Inlet::<u64>::open(&node, spec(PONG)).expect("pong inlet");
-    let ws = WaitSetBuilder::new().signal_handling_mode(SignalHandlingMode::Disabled).create::<ipc::Service>().expect("waitset");
+    let ws = WaitSetBuilder::new()
+        .signal_handling_mode(SignalHandlingMode::Disabled)
+        .create::<ipc::Service>()
+        .expect("waitset");
     let _guard = ws.attach_notification(ack.listener()).expect("attach");
     std::thread::sleep(Duration::from_millis(300)); // let the echo process connect
     let mut lat = Vec::with_capacity(iterations);
@@ -145,7 +166,11 @@ fn pct(v: &mut [f64], p: f64) -> f64 {
 }
 
 fn run_case(kind: &str, transport: &str, iterations: usize) -> Vec<f64> {
-    let prefix = format!("b{}{}", std::process::id(), kind.len() * 10 + transport.len());
+    let prefix = format!(
+        "b{}{}",
+        std::process::id(),
+        kind.len() * 10 + transport.len()
+    );
     let exe = std::env::current_exe().expect("exe");
     let listener = (transport == "socket").then(|| {
         let _ = std::fs::remove_file(socket_path(&prefix));
@@ -158,7 +183,9 @@ fn run_case(kind: &str, transport: &str, iterations: usize) -> Vec<f64> {
         .expect("spawn echo");
     let wait = transport == "waitset";
     let lat = match (kind, listener) {
-        ("frame", Some(l)) => ping_socket(&prefix, l, iterations, std::mem::size_of::<CameraFrame>()),
+        ("frame", Some(l)) => {
+            ping_socket(&prefix, l, iterations, std::mem::size_of::<CameraFrame>())
+        }
         ("map", Some(l)) => ping_socket(&prefix, l, iterations, std::mem::size_of::<LocalMap>()),
         ("u64", Some(l)) => ping_socket(&prefix, l, iterations, 8),
         ("frame", None) => ping_ipc::<CameraFrame>(&prefix, iterations, wait),
@@ -197,8 +224,16 @@ fn main() {
     println!("|---|---:|---|---:|---:|---:|");
     for transport in ["busy", "waitset", "socket"] {
         let mut base = 0.0;
-        for (kind, bytes) in [("u64", 8), ("frame", std::mem::size_of::<CameraFrame>()), ("map", std::mem::size_of::<LocalMap>())] {
-            let n = if transport == "socket" && kind != "u64" { iterations / 4 } else { iterations };
+        for (kind, bytes) in [
+            ("u64", 8),
+            ("frame", std::mem::size_of::<CameraFrame>()),
+            ("map", std::mem::size_of::<LocalMap>()),
+        ] {
+            let n = if transport == "socket" && kind != "u64" {
+                iterations / 4
+            } else {
+                iterations
+            };
             let mut lat = run_case(kind, transport, n.max(50));
             let skip = lat.len() / 20;
             let mut lat = lat.split_off(skip);
@@ -211,7 +246,10 @@ fn main() {
                 "waitset" => "iceoryx2 zero-copy, WaitSet",
                 _ => "Unix stream socket (copy)",
             };
-            println!("| {kind} | {bytes} | {label} | {p50:.1} | {p99:.1} | {:.2} |", p50 / base);
+            println!(
+                "| {kind} | {bytes} | {label} | {p50:.1} | {p99:.1} | {:.2} |",
+                p50 / base
+            );
         }
     }
 }

@@ -35,7 +35,10 @@ impl Default for DeciderConfig {
             confirm_threshold: 0.6,
             min_target_cells: 4,
             llm: LlmConfig::default(),
-            vlm: LlmConfig { timeout_ms: 5000, ..LlmConfig::default() },
+            vlm: LlmConfig {
+                timeout_ms: 5000,
+                ..LlmConfig::default()
+            },
         }
     }
 }
@@ -123,11 +126,20 @@ impl Default for LlmConfig {
 
 impl LlmConfig {
     fn check(&self, key: &str, p: &mut Problems) {
-        if !self.url.is_empty() && !self.url.starts_with("http://") && !self.url.starts_with("https://") {
-            p.add(&format!("{key}.url"), "must start with http:// or https:// (or be empty)");
+        if !self.url.is_empty()
+            && !self.url.starts_with("http://")
+            && !self.url.starts_with("https://")
+        {
+            p.add(
+                &format!("{key}.url"),
+                "must start with http:// or https:// (or be empty)",
+            );
         }
         if self.connect_timeout_ms == 0 || self.connect_timeout_ms > self.timeout_ms {
-            p.add(&format!("{key}.connect_timeout_ms"), "must be > 0 and <= timeout_ms");
+            p.add(
+                &format!("{key}.connect_timeout_ms"),
+                "must be > 0 and <= timeout_ms",
+            );
         }
         if self.timeout_ms > 120_000 {
             p.add(&format!("{key}.timeout_ms"), "must be <= 120000");
@@ -164,7 +176,12 @@ impl DeciderConfig {
             p.add("decider.replan_every", "must be >= 1");
         }
         p.range("decider.beta", self.beta as f64, 0.0, 1.0);
-        p.range("decider.confirm_threshold", self.confirm_threshold as f64, 0.0, 1.0);
+        p.range(
+            "decider.confirm_threshold",
+            self.confirm_threshold as f64,
+            0.0,
+            1.0,
+        );
         self.llm.check("decider.llm", p);
         self.vlm.check("decider.vlm", p);
     }

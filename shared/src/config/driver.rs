@@ -66,7 +66,12 @@ impl DriverConfig {
         if !(50..=10_000).contains(&self.link_timeout_ms) {
             p.add("driver.link_timeout_ms", "must be 50..=10000");
         }
-        p.range("driver.state_rate_hz", self.state_rate_hz as f64, 10.0, 1000.0);
+        p.range(
+            "driver.state_rate_hz",
+            self.state_rate_hz as f64,
+            10.0,
+            1000.0,
+        );
         p.range("driver.max_accel", self.max_accel as f64, 0.1, 10.0);
         p.range("driver.max_yaw_accel", self.max_yaw_accel as f64, 0.1, 20.0);
         if !(0..=99).contains(&self.realtime_priority) {

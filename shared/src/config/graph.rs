@@ -44,7 +44,10 @@ impl GraphConfig {
     pub(super) fn check(&self, p: &mut Problems) {
         if self.prefix.is_empty()
             || self.prefix.len() > 32
-            || !self.prefix.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+            || !self
+                .prefix
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
         {
             p.add("graph.prefix", "must be 1-32 characters of [A-Za-z0-9_-]");
         }
@@ -52,7 +55,10 @@ impl GraphConfig {
             p.add("graph.root_path", "must be an absolute path ending in '/'");
         }
         if self.root_path.len() > 48 {
-            p.add("graph.root_path", "longer than 48 bytes; event socket paths would not fit");
+            p.add(
+                "graph.root_path",
+                "longer than 48 bytes; event socket paths would not fit",
+            );
         }
     }
 }
@@ -68,14 +74,20 @@ pub struct TaskConfig {
 
 impl Default for TaskConfig {
     fn default() -> Self {
-        Self { target: "bed".into(), max_steps: 500 }
+        Self {
+            target: "bed".into(),
+            max_steps: 500,
+        }
     }
 }
 
 impl TaskConfig {
     pub(super) fn check(&self, p: &mut Problems) {
         if !category::id_of(&self.target).is_some_and(|id| category::object_index(id).is_some()) {
-            p.add("task.target", format!("unknown object category {:?}", self.target));
+            p.add(
+                "task.target",
+                format!("unknown object category {:?}", self.target),
+            );
         }
         if self.max_steps == 0 || self.max_steps > 100_000 {
             p.add("task.max_steps", "must be 1..=100000");
@@ -115,7 +127,10 @@ impl Default for CameraConfig {
 impl CameraConfig {
     pub(super) fn check(&self, p: &mut Problems) {
         if self.width == 0 || self.width > 640 || self.width % 2 != 0 {
-            p.add("camera.width", "must be even and 2..=640 (the frame message holds 640x480)");
+            p.add(
+                "camera.width",
+                "must be even and 2..=640 (the frame message holds 640x480)",
+            );
         }
         if self.height == 0 || self.height > 480 || self.height % 2 != 0 {
             p.add("camera.height", "must be even and 2..=480");

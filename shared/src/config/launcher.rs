@@ -38,11 +38,17 @@ impl LauncherConfig {
     pub(super) fn check(&self, p: &mut Problems) {
         for (i, name) in self.processes.iter().enumerate() {
             if !PROCESS_NAMES.contains(&name.as_str()) {
-                p.add(&format!("launcher.processes[{i}]"), format!("unknown process {name:?}"));
+                p.add(
+                    &format!("launcher.processes[{i}]"),
+                    format!("unknown process {name:?}"),
+                );
             }
         }
         if self.restart_backoff_ms == 0 || self.restart_backoff_ms > self.max_backoff_ms {
-            p.add("launcher.restart_backoff_ms", "must be > 0 and <= max_backoff_ms");
+            p.add(
+                "launcher.restart_backoff_ms",
+                "must be > 0 and <= max_backoff_ms",
+            );
         }
     }
 }

@@ -47,18 +47,44 @@ impl MapperConfig {
             p.add("mapper.full_cells", "must be 64..=960");
         }
         if self.local_cells != crate::msg::LOCAL_MAP_CELLS as u32 {
-            p.add("mapper.local_cells", "must be 480 (the size of the map/semantic message)");
+            p.add(
+                "mapper.local_cells",
+                "must be 480 (the size of the map/semantic message)",
+            );
         }
         if self.local_cells > self.full_cells {
             p.add("mapper.local_cells", "must not exceed mapper.full_cells");
         }
-        p.range("mapper.obstacle_min_m", self.obstacle_min_m as f64, 0.0, 2.0);
-        p.range("mapper.obstacle_max_m", self.obstacle_max_m as f64, 0.1, 3.0);
+        p.range(
+            "mapper.obstacle_min_m",
+            self.obstacle_min_m as f64,
+            0.0,
+            2.0,
+        );
+        p.range(
+            "mapper.obstacle_max_m",
+            self.obstacle_max_m as f64,
+            0.1,
+            3.0,
+        );
         if self.obstacle_min_m >= self.obstacle_max_m {
-            p.add("mapper.obstacle_min_m", "must be below mapper.obstacle_max_m");
+            p.add(
+                "mapper.obstacle_min_m",
+                "must be below mapper.obstacle_max_m",
+            );
         }
-        p.range("mapper.vision_range_m", self.vision_range_m as f64, 0.5, 20.0);
-        p.range("mapper.min_confidence", self.min_confidence as f64, 0.0, 1.0);
+        p.range(
+            "mapper.vision_range_m",
+            self.vision_range_m as f64,
+            0.5,
+            20.0,
+        );
+        p.range(
+            "mapper.min_confidence",
+            self.min_confidence as f64,
+            0.0,
+            1.0,
+        );
         if self.growth_window == 0 {
             p.add("mapper.growth_window", "must be >= 1");
         }

@@ -42,17 +42,26 @@ pub struct Config {
 #[derive(Debug, thiserror::Error)]
 pub enum ConfigError {
     #[error("cannot read config {path}: {source}")]
-    Read { path: String, source: std::io::Error },
+    Read {
+        path: String,
+        source: std::io::Error,
+    },
     #[error("config {origin}: key `{key}`: {reason}")]
-    Parse { origin: String, key: String, reason: String },
+    Parse {
+        origin: String,
+        key: String,
+        reason: String,
+    },
     #[error("config {origin}: {0}", .problems)]
     Invalid { origin: String, problems: Problems },
 }
 
 impl Config {
     pub fn load(path: &std::path::Path) -> Result<Self, ConfigError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|source| ConfigError::Read { path: path.display().to_string(), source })?;
+        let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Read {
+            path: path.display().to_string(),
+            source,
+        })?;
         Self::parse(&text, &path.display().to_string())
     }
 
@@ -72,7 +81,10 @@ impl Config {
         if problems.is_empty() {
             Ok(cfg)
         } else {
-            Err(ConfigError::Invalid { origin: origin.to_string(), problems })
+            Err(ConfigError::Invalid {
+                origin: origin.to_string(),
+                problems,
+            })
         }
     }
 

@@ -65,7 +65,13 @@ pub struct SegmentationNoise {
 
 impl Default for SegmentationNoise {
     fn default() -> Self {
-        Self { enabled: false, seed: 7, miss_rate: 0.2, false_positive_rate: 0.1, confusion_rate: 0.1 }
+        Self {
+            enabled: false,
+            seed: 7,
+            miss_rate: 0.2,
+            false_positive_rate: 0.1,
+            confusion_rate: 0.1,
+        }
     }
 }
 
@@ -81,7 +87,12 @@ pub struct OnnxConfig {
 
 impl Default for OnnxConfig {
     fn default() -> Self {
-        Self { model_path: String::new(), class_names: Vec::new(), input_width: 160, input_height: 120 }
+        Self {
+            model_path: String::new(),
+            class_names: Vec::new(),
+            input_width: 160,
+            input_height: 120,
+        }
     }
 }
 
@@ -89,17 +100,36 @@ impl PerceptionConfig {
     pub(super) fn check(&self, p: &mut Problems) {
         let n = &self.noise;
         p.range("perception.noise.miss_rate", n.miss_rate as f64, 0.0, 1.0);
-        p.range("perception.noise.false_positive_rate", n.false_positive_rate as f64, 0.0, 1.0);
-        p.range("perception.noise.confusion_rate", n.confusion_rate as f64, 0.0, 1.0);
+        p.range(
+            "perception.noise.false_positive_rate",
+            n.false_positive_rate as f64,
+            0.0,
+            1.0,
+        );
+        p.range(
+            "perception.noise.confusion_rate",
+            n.confusion_rate as f64,
+            0.0,
+            1.0,
+        );
         if self.source == FrameSourceKind::Replay && self.replay_path.is_empty() {
-            p.add("perception.replay_path", "required when perception.source = \"replay\"");
+            p.add(
+                "perception.replay_path",
+                "required when perception.source = \"replay\"",
+            );
         }
         if self.segmentation == SegmentationKind::Onnx && self.onnx.model_path.is_empty() {
-            p.add("perception.onnx.model_path", "required when perception.segmentation = \"onnx\"");
+            p.add(
+                "perception.onnx.model_path",
+                "required when perception.segmentation = \"onnx\"",
+            );
         }
         for (i, name) in self.onnx.class_names.iter().enumerate() {
             if crate::category::id_of(name).is_none() {
-                p.add(&format!("perception.onnx.class_names[{i}]"), format!("unknown category {name:?}"));
+                p.add(
+                    &format!("perception.onnx.class_names[{i}]"),
+                    format!("unknown category {name:?}"),
+                );
             }
         }
     }

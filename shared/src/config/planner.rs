@@ -49,9 +49,19 @@ impl PlannerConfig {
         if self.stale_ms < 50 {
             p.add("planner.stale_ms", "must be >= 50");
         }
-        p.range("planner.robot_radius_m", self.robot_radius_m as f64, 0.05, 1.0);
+        p.range(
+            "planner.robot_radius_m",
+            self.robot_radius_m as f64,
+            0.05,
+            1.0,
+        );
         p.range("planner.clearance_m", self.clearance_m as f64, 0.0, 1.0);
-        p.range("planner.stop_radius_m", self.stop_radius_m as f64, 0.05, 2.0);
+        p.range(
+            "planner.stop_radius_m",
+            self.stop_radius_m as f64,
+            0.05,
+            2.0,
+        );
         p.range("planner.max_vx", self.max_vx as f64, 0.0, 1.5);
         p.range("planner.max_vy", self.max_vy as f64, 0.0, 1.0);
         p.range("planner.max_yaw_rate", self.max_yaw_rate as f64, 0.0, 4.0);

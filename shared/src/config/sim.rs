@@ -47,18 +47,28 @@ impl Default for SimConfig {
 impl SimConfig {
     pub(super) fn check(&self, p: &mut Problems) {
         let e = self.episodes.as_str();
-        let range_ok = e.split_once("..").is_some_and(|(a, b)| {
-            matches!((a.parse::<u64>(), b.parse::<u64>()), (Ok(a), Ok(b)) if a < b)
-        });
+        let range_ok = e.split_once("..").is_some_and(
+            |(a, b)| matches!((a.parse::<u64>(), b.parse::<u64>()), (Ok(a), Ok(b)) if a < b),
+        );
         if !matches!(e, "val-mini" | "val" | "tune") && !range_ok {
-            p.add("sim.episodes", "must be val-mini, val, tune or START..END with START < END");
+            p.add(
+                "sim.episodes",
+                "must be val-mini, val, tune or START..END with START < END",
+            );
         }
         if self.stride == 0 {
             p.add("sim.stride", "must be >= 1");
         }
         p.range("sim.frame_rate_hz", self.frame_rate_hz as f64, 0.5, 60.0);
-        if self.go1_emulator_addr.parse::<std::net::SocketAddr>().is_err() {
-            p.add("sim.go1_emulator_addr", "must be HOST:PORT with a numeric address");
+        if self
+            .go1_emulator_addr
+            .parse::<std::net::SocketAddr>()
+            .is_err()
+        {
+            p.add(
+                "sim.go1_emulator_addr",
+                "must be HOST:PORT with a numeric address",
+            );
         }
         if self.lockstep_resend_ms < 100 {
             p.add("sim.lockstep_resend_ms", "must be >= 100");

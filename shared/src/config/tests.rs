@@ -16,7 +16,10 @@ fn example_config_loads_and_equals_defaults() {
 #[test]
 fn defaults_round_trip_through_toml() {
     let text = Config::default().to_toml();
-    assert_eq!(Config::parse(&text, "roundtrip").unwrap(), Config::default());
+    assert_eq!(
+        Config::parse(&text, "roundtrip").unwrap(),
+        Config::default()
+    );
 }
 
 #[test]
@@ -34,14 +37,20 @@ fn unknown_key_names_its_path() {
 #[test]
 fn wrong_type_names_its_path() {
     let err = Config::parse("[driver]\nlocal_port = \"x\"\n", "t").unwrap_err();
-    assert!(matches!(&err, ConfigError::Parse { key, .. } if key == "driver.local_port"), "{err}");
+    assert!(
+        matches!(&err, ConfigError::Parse { key, .. } if key == "driver.local_port"),
+        "{err}"
+    );
 }
 
 #[test]
 fn bad_values_are_all_reported() {
-    let text = "[planner]\nrate_hz = -1.0\n[task]\ntarget = \"unicorn\"\n[driver]\nrobot = \"nowhere\"\n";
+    let text =
+        "[planner]\nrate_hz = -1.0\n[task]\ntarget = \"unicorn\"\n[driver]\nrobot = \"nowhere\"\n";
     let err = Config::parse(text, "t").unwrap_err();
-    let ConfigError::Invalid { problems, .. } = err else { panic!("{err}") };
+    let ConfigError::Invalid { problems, .. } = err else {
+        panic!("{err}")
+    };
     let keys = problems.keys();
     for k in ["planner.rate_hz", "task.target", "driver.robot"] {
         assert!(keys.contains(&k), "{k} missing in {keys:?}");

@@ -46,9 +46,21 @@ impl EventKind {
     pub fn from_u16(v: u16) -> Option<Self> {
         use EventKind::*;
         [
-            GoalChanged, TargetDetected, TargetConfirmed, TargetRejected, StairDecision,
-            InterFloorTransition, FloorChanged, Stuck, LlmAnswer, LlmFailure, Deadman, LinkLost,
-            LinkRestored, EpisodeStart, EpisodeEnd,
+            GoalChanged,
+            TargetDetected,
+            TargetConfirmed,
+            TargetRejected,
+            StairDecision,
+            InterFloorTransition,
+            FloorChanged,
+            Stuck,
+            LlmAnswer,
+            LlmFailure,
+            Deadman,
+            LinkLost,
+            LinkRestored,
+            EpisodeStart,
+            EpisodeEnd,
         ]
         .into_iter()
         .find(|k| *k as u16 == v)

@@ -123,7 +123,9 @@ pub fn render_markdown() -> String {
     s.push_str("(x86-64 and aarch64 agree). An outside client (for instance the iceoryx2 Python bindings with a\n");
     s.push_str("`ctypes.Structure`) must declare the same fields in the same order, give the type name below\n");
     s.push_str("from its `type_name()`, and use iceoryx2 exactly 0.10.0 with the same `prefix` and `root-path`\n");
-    s.push_str("as the graph's config (`graph.prefix`, `graph.root_path`). `_pad` fields are zero.\n\n");
+    s.push_str(
+        "as the graph's config (`graph.prefix`, `graph.root_path`). `_pad` fields are zero.\n\n",
+    );
     s.push_str("## Services\n\nEach publish-subscribe service has an event service of the same name that the publisher\n");
     s.push_str("notifies after every send.\n\n");
     s.push_str("| service | payload | max publishers | max subscribers | buffer | borrowed | history | chunks/publisher |\n");
@@ -131,8 +133,14 @@ pub fn render_markdown() -> String {
     for (spec, ty) in service_payloads() {
         s.push_str(&format!(
             "| `{}` | `{}` | {} | {} | {} | {} | {} | {} |\n",
-            spec.name, ty, spec.max_publishers, spec.max_subscribers, spec.buffer, spec.borrowed,
-            spec.history, spec.chunks()
+            spec.name,
+            ty,
+            spec.max_publishers,
+            spec.max_subscribers,
+            spec.buffer,
+            spec.borrowed,
+            spec.history,
+            spec.chunks()
         ));
     }
     s.push_str("\n## Types\n");
@@ -142,19 +150,29 @@ pub fn render_markdown() -> String {
             l.type_name, l.rust_name, l.size, l.align
         ));
         for f in &l.fields {
-            s.push_str(&format!("| `{}` | `{}` | {} | {} |\n", f.name, f.ty, f.offset, f.size));
+            s.push_str(&format!(
+                "| `{}` | `{}` | {} | {} |\n",
+                f.name, f.ty, f.offset, f.size
+            ));
         }
     }
     s.push_str("\n## Constants\n\n");
     s.push_str("- Map channels: 0 obstacle, 1 explored, 2 current position, 3 past positions, then one channel per\n");
     s.push_str("  object category (`channel_ids` gives the category id of each), and the stairs channel last\n");
-    s.push_str(&format!("  (`channel_ids` = {} = `category::STAIRS`). Fixed channels are tagged 0xF0 + index.\n", crate::category::STAIRS));
-    s.push_str("- Map cell (r, c) covers x in [origin_x + c*res, +res), y in [origin_y + r*res, +res).\n");
+    s.push_str(&format!(
+        "  (`channel_ids` = {} = `category::STAIRS`). Fixed channels are tagged 0xF0 + index.\n",
+        crate::category::STAIRS
+    ));
+    s.push_str(
+        "- Map cell (r, c) covers x in [origin_x + c*res, +res), y in [origin_y + r*res, +res).\n",
+    );
     s.push_str("- `NavCmd.kind`: 0 stand, 1 velocity, 2 discrete action. `NavCmd.action`: 0 STOP, 1 MOVE_FORWARD,\n");
     s.push_str("  2 TURN_LEFT, 3 TURN_RIGHT, 4 LOOK_UP, 5 LOOK_DOWN (Habitat ids). `gait`: 1 trot, 3 stairs.\n");
     s.push_str("- `NavGoal.kind`: 0 none, 1 explore, 2 object, 3 stairs entry, 4 stairs traverse, 5 stop.\n");
     s.push_str("- `RobotState.link`: 0 ok, 1 lost, 2 waiting for the first datagram.\n");
-    s.push_str("- Times are CLOCK_MONOTONIC nanoseconds (one clock for every process on the machine).\n");
+    s.push_str(
+        "- Times are CLOCK_MONOTONIC nanoseconds (one clock for every process on the machine).\n",
+    );
     s.push_str("- Category ids (`shared/src/category.rs`):");
     for id in 0..crate::category::NUM_IDS as u8 {
         let n = crate::category::name(id);

@@ -33,13 +33,25 @@ pub struct CameraPoseMsg {
 
 impl From<CameraPose> for CameraPoseMsg {
     fn from(p: CameraPose) -> Self {
-        Self { x: p.x, y: p.y, z: p.z, yaw: p.yaw, pitch: p.pitch }
+        Self {
+            x: p.x,
+            y: p.y,
+            z: p.z,
+            yaw: p.yaw,
+            pitch: p.pitch,
+        }
     }
 }
 
 impl From<CameraPoseMsg> for CameraPose {
     fn from(p: CameraPoseMsg) -> Self {
-        Self { x: p.x, y: p.y, z: p.z, yaw: p.yaw, pitch: p.pitch }
+        Self {
+            x: p.x,
+            y: p.y,
+            z: p.z,
+            yaw: p.yaw,
+            pitch: p.pitch,
+        }
     }
 }
 
@@ -71,7 +83,10 @@ pub struct Text64 {
 
 impl Default for Text64 {
     fn default() -> Self {
-        Self { len: 0, bytes: [0; 63] }
+        Self {
+            len: 0,
+            bytes: [0; 63],
+        }
     }
 }
 

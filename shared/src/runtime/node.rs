@@ -14,15 +14,21 @@ pub enum RuntimeError {
     #[error("iceoryx2 node creation failed: {0}")]
     Node(String),
     #[error("service {service}: {detail}")]
-    Service { service: &'static str, detail: String },
+    Service {
+        service: &'static str,
+        detail: String,
+    },
 }
 
 /// The iceoryx2 configuration for a graph: its prefix and root path isolate it from any other
 /// graph (parallel tests, a second stack) on the same machine.
 pub fn iceoryx_config(graph: &GraphConfig) -> Result<Config, RuntimeError> {
     let mut cfg = Config::default();
-    cfg.global.prefix = FileName::new(graph.prefix.as_bytes())
-        .map_err(|_| RuntimeError::BadName { what: "graph.prefix", value: graph.prefix.clone() })?;
+    cfg.global.prefix =
+        FileName::new(graph.prefix.as_bytes()).map_err(|_| RuntimeError::BadName {
+            what: "graph.prefix",
+            value: graph.prefix.clone(),
+        })?;
     let root = Path::new(graph.root_path.as_bytes()).map_err(|_| RuntimeError::BadName {
         what: "graph.root_path",
         value: graph.root_path.clone(),
@@ -35,8 +41,10 @@ pub fn iceoryx_config(graph: &GraphConfig) -> Result<Config, RuntimeError> {
 /// earlier instance), so a restart needs no manual step. Signals are ours ([`crate::runtime::Shutdown`]).
 pub fn create_node(graph: &GraphConfig, name: &str) -> Result<IpcNode, RuntimeError> {
     let cfg = iceoryx_config(graph)?;
-    let node_name = NodeName::new(name)
-        .map_err(|_| RuntimeError::BadName { what: "node name", value: name.to_string() })?;
+    let node_name = NodeName::new(name).map_err(|_| RuntimeError::BadName {
+        what: "node name",
+        value: name.to_string(),
+    })?;
     NodeBuilder::new()
         .name(&node_name)
         .config(&cfg)

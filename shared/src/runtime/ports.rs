@@ -11,9 +11,9 @@ use iceoryx2::port::listener::Listener;
 use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::subscriber::Subscriber;
+use iceoryx2::port::update_connections::UpdateConnections;
 use iceoryx2::prelude::*;
 use iceoryx2::sample::Sample;
-use iceoryx2::port::update_connections::UpdateConnections;
 
 use super::node::{IpcNode, RuntimeError};
 use crate::services::PubSubSpec;
@@ -29,7 +29,16 @@ macro_rules! plain_data {
     ($($t:ty),* $(,)?) => { $(unsafe impl PlainData for $t {})* };
 }
 use crate::msg::*;
-plain_data!(CameraFrame, LocalMap, FullMap, MapSummary, RobotState, NavGoal, NavCmd, PolicyEvent);
+plain_data!(
+    CameraFrame,
+    LocalMap,
+    FullMap,
+    MapSummary,
+    RobotState,
+    NavGoal,
+    NavCmd,
+    PolicyEvent
+);
 plain_data!(u64, [u8; 8], [u8; 4096], [u8; 2_764_800], [u8; 5_529_600]);
 
 /// How long port creation retries after `ExceedsMaxSupported*` (ports of a crashed process that
@@ -44,7 +53,10 @@ fn service_name(spec: &PubSubSpec) -> Result<ServiceName, RuntimeError> {
 }
 
 fn err(spec: &PubSubSpec, what: &str, e: impl Debug) -> RuntimeError {
-    RuntimeError::Service { service: spec.name, detail: format!("{what}: {e:?}") }
+    RuntimeError::Service {
+        service: spec.name,
+        detail: format!("{what}: {e:?}"),
+    }
 }
 
 fn open_services<T: Debug + ZeroCopySend + 'static>(
@@ -118,7 +130,12 @@ impl<T: PlainData> Outlet<T> {
             || {
                 pubsub.try_cleanup_dead_nodes();
             },
-            || pubsub.publisher_builder().max_loaned_samples(spec.loaned).create(),
+            || {
+                pubsub
+                    .publisher_builder()
+                    .max_loaned_samples(spec.loaned)
+                    .create()
+            },
         )?;
         let notifier = with_retry(
             &spec,
@@ -128,7 +145,13 @@ impl<T: PlainData> Outlet<T> {
             },
             || event.notifier_builder().create(),
         )?;
-        Ok(Self { publisher, notifier, spec, sent: 0, failures: 0 })
+        Ok(Self {
+            publisher,
+            notifier,
+            spec,
+            sent: 0,
+            failures: 0,
+        })
     }
 
     /// Loans a sample, lets `fill` write it in place, and if `fill` returns true sends it and
@@ -185,7 +208,12 @@ impl<T: PlainData> Outlet<T> {
 impl<T: PlainData + Copy> Outlet<T> {
     /// Sends a small message by value (only for small types; large ones use `publish_in_place`).
     pub fn publish(&mut self, value: T) -> bool {
-        const { assert!(std::mem::size_of::<T>() <= 64 * 1024, "use publish_in_place") };
+        const {
+            assert!(
+                std::mem::size_of::<T>() <= 64 * 1024,
+                "use publish_in_place"
+            )
+        };
         let res = self.publisher.send_copy(value);
         self.finish_send(res)
     }
@@ -222,7 +250,13 @@ impl<T: PlainData> Inlet<T> {
             },
             || event.listener_builder().create(),
         )?;
-        Ok(Self { subscriber, listener, spec, received: Cell::new(0), errors: Cell::new(0) })
+        Ok(Self {
+            subscriber,
+            listener,
+            spec,
+            received: Cell::new(0),
+            errors: Cell::new(0),
+        })
     }
 
     /// The next queued sample, oldest first.
@@ -243,9 +277,12 @@ impl<T: PlainData> Inlet<T> {
 
     /// The newest queued sample; older ones are released unread.
     pub fn latest(&self) -> Option<Received<T>> {
-        let mut last = None;
-        while let Some(s) = self.next() {
-            last = Some(s);
+        let mut last = self.next();
+        // Release the held sample before the next receive: holding it and receiving another
+        // would exceed the borrow limit.
+        while last.is_some() && self.subscriber.has_samples().unwrap_or(false) {
+            drop(last.take());
+            last = self.next();
         }
         last
     }

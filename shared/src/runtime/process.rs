@@ -32,7 +32,11 @@ pub fn parse_args(args: impl IntoIterator<Item = String>) -> Result<ProcessArgs,
         Some(p) => Config::load(p).map_err(|e| e.to_string())?,
         None => Config::default(),
     };
-    Ok(ProcessArgs { config, config_path, rest })
+    Ok(ProcessArgs {
+        config,
+        config_path,
+        rest,
+    })
 }
 
 /// Runs a process: parses arguments, sets up tracing and signal handling, calls `body`, and maps

@@ -21,7 +21,11 @@ impl Systemd {
             .and_then(|v| v.parse::<u64>().ok())
             .filter(|&us| us > 0)
             .map(Duration::from_micros);
-        Self { socket, watchdog, last_pet_ns: 0 }
+        Self {
+            socket,
+            watchdog,
+            last_pet_ns: 0,
+        }
     }
 
     pub fn enabled(&self) -> bool {
@@ -29,7 +33,9 @@ impl Systemd {
     }
 
     fn send(&self, msg: &str) {
-        let Some((sock, path)) = &self.socket else { return };
+        let Some((sock, path)) = &self.socket else {
+            return;
+        };
         let res = if let Some(abstract_name) = path.strip_prefix('@') {
             send_abstract(sock, abstract_name, msg)
         } else {

@@ -16,7 +16,10 @@ static COUNTER: AtomicU32 = AtomicU32::new(0);
 /// (`target/<profile>/deps/<test>`).
 pub fn bin_dir() -> PathBuf {
     let exe = std::env::current_exe().expect("test exe");
-    exe.parent().and_then(Path::parent).expect("target dir").to_path_buf()
+    exe.parent()
+        .and_then(Path::parent)
+        .expect("target dir")
+        .to_path_buf()
 }
 
 pub struct TestGraph {
@@ -30,7 +33,12 @@ impl TestGraph {
     /// A config with a unique prefix and root path; `tweak` adjusts the rest.
     pub fn new(tag: &str, tweak: impl FnOnce(&mut Config)) -> Self {
         let n = COUNTER.fetch_add(1, Ordering::SeqCst);
-        let id = format!("t{}{}{}", std::process::id(), tag.chars().next().unwrap_or('x'), n);
+        let id = format!(
+            "t{}{}{}",
+            std::process::id(),
+            tag.chars().next().unwrap_or('x'),
+            n
+        );
         let dir = std::env::temp_dir().join(format!("mfnp-test-{id}"));
         std::fs::create_dir_all(&dir).expect("temp dir");
         let mut config = Config::default();
@@ -40,7 +48,12 @@ impl TestGraph {
         tweak(&mut config);
         let config_path = dir.join("config.toml");
         std::fs::write(&config_path, config.to_toml()).expect("write config");
-        Self { config, dir, config_path, children: Vec::new() }
+        Self {
+            config,
+            dir,
+            config_path,
+            children: Vec::new(),
+        }
     }
 
     /// Starts `name` (a binary in [`bin_dir`]) with this graph's config and extra args; its
@@ -60,7 +73,11 @@ impl TestGraph {
     }
 
     pub fn pid(&self, name: &str) -> Option<u32> {
-        self.children.iter().rev().find(|(n, _)| n == name).map(|(_, c)| c.id())
+        self.children
+            .iter()
+            .rev()
+            .find(|(n, _)| n == name)
+            .map(|(_, c)| c.id())
     }
 
     /// SIGKILLs the newest instance of `name` and reaps it.
@@ -113,7 +130,10 @@ impl Drop for TestGraph {
         // Everything iceoryx2 left under this graph's prefix and root path.
         if let Ok(entries) = std::fs::read_dir("/dev/shm") {
             for e in entries.flatten() {
-                if e.file_name().to_string_lossy().starts_with(&self.config.graph.prefix) {
+                if e.file_name()
+                    .to_string_lossy()
+                    .starts_with(&self.config.graph.prefix)
+                {
                     let _ = std::fs::remove_file(e.path());
                 }
             }
