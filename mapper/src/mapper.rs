@@ -63,6 +63,9 @@ impl std::fmt::Display for MapError {
 
 impl std::error::Error for MapError {}
 
+/// A provisional floor whose height moves more than this drops its obstacle evidence.
+const PROVISIONAL_REANCHOR_M: f32 = 0.05;
+
 pub struct Mapper {
     params: MapParams,
     channels: Vec<ChannelInfo>,
@@ -359,6 +362,13 @@ impl Mapper {
         let agent = self.agent_rc;
         let f = &mut self.floors[self.current];
         if f.provisional {
+            // Obstacles are heights above the floor: those marked against another reference
+            // height (the agent was still climbing) would turn the new floor's own surface into
+            // a wall. A provisional floor is re-anchored, so its obstacle evidence starts over.
+            if (ground - f.height_m).abs() > PROVISIONAL_REANCHOR_M {
+                let n2 = f.n * f.n;
+                f.data[channels::OBSTACLE * n2..(channels::OBSTACLE + 1) * n2].fill(0);
+            }
             f.height_m = ground;
             if settled.is_some() && !near_stairs(f, stairs_ch, agent, thr) {
                 f.provisional = false;

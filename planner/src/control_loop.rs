@@ -30,6 +30,18 @@ pub fn nav_params(cfg: &Config) -> NavParams {
     p
 }
 
+/// Turn toward (gx, gy) with a 15 degree dead band, else step forward.
+pub fn direct_action(x: f32, y: f32, yaw: f32, gx: f32, gy: f32) -> Action {
+    let err = crate::local_policy::wrap((gy - y).atan2(gx - x) - yaw);
+    if err > 15f32.to_radians() {
+        Action::TurnLeft
+    } else if err < -15f32.to_radians() {
+        Action::TurnRight
+    } else {
+        Action::MoveForward
+    }
+}
+
 pub fn goal_spec(g: &NavGoal) -> Option<GoalSpec> {
     if matches!(g.kind, GOAL_NONE | GOAL_STOP)
         || !(g.x.is_finite() && g.y.is_finite() && g.radius_m.is_finite())
@@ -137,10 +149,34 @@ fn lockstep(
                     m.header.agent_y,
                     m.header.agent_yaw,
                 );
+                tracing::debug!(
+                    frame,
+                    step = m.header.episode.step,
+                    floor = m.header.floor,
+                    agent = ?(m.header.agent_x, m.header.agent_y),
+                    goal_kind = g.kind,
+                    goal = ?(g.x, g.y),
+                    action = ?out.action,
+                    dist_cells = out.decision.distance_cells,
+                    replan = out.decision.replan,
+                    collided = out.collided,
+                    "plan"
+                );
                 if out.stuck {
                     tracing::warn!(frame, "stuck after bounded escapes");
                 }
-                out.action
+                if out.decision.replan && g.kind == GOAL_STAIRS_TRAVERSE {
+                    // On a flight the new floor's map is still thin: walk along the flight.
+                    direct_action(
+                        m.header.agent_x,
+                        m.header.agent_y,
+                        m.header.agent_yaw,
+                        g.x,
+                        g.y,
+                    )
+                } else {
+                    out.action
+                }
             }
             _ => Action::TurnLeft,
         };

@@ -167,9 +167,11 @@ pub fn frontier_candidates(
     for (t, &b) in s.traversible.iter_mut().zip(&s.blocked) {
         *t = (b == 0) as u8;
     }
-    // The agent may stand inside the inflation band: free its 3x3 so the front can leave.
-    for r in agent.0.saturating_sub(1)..(agent.0 + 2).min(rows) {
-        for c in agent.1.saturating_sub(1)..(agent.1 + 2).min(cols) {
+    // The agent may stand inside the inflation band (after a slide, or on arriving on a new
+    // floor): free a square as wide as the band so the front can leave it.
+    let k = params.obstacle_radius.max(1);
+    for r in agent.0.saturating_sub(k)..(agent.0 + k + 1).min(rows) {
+        for c in agent.1.saturating_sub(k)..(agent.1 + k + 1).min(cols) {
             s.traversible[r * cols + c] = 1;
         }
     }

@@ -70,16 +70,20 @@ pub fn target_cells(
     best.map(|(_, p)| (n, p))
 }
 
-/// The flight as mapped: entrance = the stair cell nearest the agent, far end = the stair cell
-/// farthest from the entrance, pushed a little beyond so the agent walks off the top (or
-/// bottom). The direction is a guess the map cannot make: up from the start floor, down above it.
+/// The flight as mapped. Its cells are reduced to their principal axis; the entrance is the axis
+/// end that adjoins explored free floor (the foot of a flight seen from below, or its head seen
+/// from above, is walkable floor; the far end seen from here is not), approached from outside
+/// along the axis, since a flight cannot be stepped onto from its sides. The far end is pushed
+/// beyond the last stair seen so that the agent walks off the flight. The direction is a guess the
+/// map cannot make: up from the start floor, down above it.
 pub fn stair_region(
     w: &MapWindow,
     min_points: u8,
     agent: Point2,
     floor: i32,
 ) -> Option<StairRegion> {
-    let plane = w.plane(w.channel_of(category::STAIRS)?);
+    let stairs_ch = w.channel_of(category::STAIRS)?;
+    let plane = w.plane(stairs_ch);
     let pts: Vec<Point2> = plane
         .iter()
         .enumerate()
@@ -89,20 +93,62 @@ pub fn stair_region(
     if pts.len() < 10 {
         return None;
     }
-    let entrance = *pts
-        .iter()
-        .min_by(|a, b| a.dist(agent).total_cmp(&b.dist(agent)))?;
-    let far = *pts
-        .iter()
-        .max_by(|a, b| a.dist(entrance).total_cmp(&b.dist(entrance)))?;
+    let n = pts.len() as f32;
     let (sx, sy) = pts.iter().fold((0.0, 0.0), |(x, y), p| (x + p.x, y + p.y));
-    let centroid = Point2::new(sx / pts.len() as f32, sy / pts.len() as f32);
-    let len = far.dist(entrance).max(1e-3);
-    let beyond = 0.8;
-    let far_end = Point2::new(
-        far.x + (far.x - entrance.x) / len * beyond,
-        far.y + (far.y - entrance.y) / len * beyond,
+    let centroid = Point2::new(sx / n, sy / n);
+    let (mut cxx, mut cxy, mut cyy) = (0.0f32, 0.0f32, 0.0f32);
+    for p in &pts {
+        let (dx, dy) = (p.x - centroid.x, p.y - centroid.y);
+        cxx += dx * dx;
+        cxy += dx * dy;
+        cyy += dy * dy;
+    }
+    // Principal axis of the 2x2 covariance.
+    let angle = 0.5 * (2.0 * cxy).atan2(cxx - cyy);
+    let (uy, ux) = angle.sin_cos();
+    let proj = |p: &Point2| (p.x - centroid.x) * ux + (p.y - centroid.y) * uy;
+    let (tmin, tmax) = pts.iter().fold((f32::MAX, f32::MIN), |(a, b), p| {
+        (a.min(proj(p)), b.max(proj(p)))
+    });
+    let end = |t: f32| Point2::new(centroid.x + ux * t, centroid.y + uy * t);
+    let (e0, e1) = (end(tmin), end(tmax));
+    // Free, explored, non-stair cells just outside each end.
+    let walkable_beyond = |e: Point2, sign: f32| -> u32 {
+        let probe = Point2::new(e.x + sign * ux * 0.5, e.y + sign * uy * 0.5);
+        let mut k = 0;
+        for dr in -6i32..=6 {
+            for dc in -6i32..=6 {
+                let q = Point2::new(
+                    probe.x + dc as f32 * w.resolution_m,
+                    probe.y + dr as f32 * w.resolution_m,
+                );
+                if let Some((r, c)) = w.cell(q) {
+                    let i = r * w.cols + c;
+                    if w.plane(1)[i] > 0 && w.plane(0)[i] == 0 && plane[i] == 0 {
+                        k += 1;
+                    }
+                }
+            }
+        }
+        k
+    };
+    let (s0, s1) = (walkable_beyond(e0, -1.0), walkable_beyond(e1, 1.0));
+    // Ties (nothing seen beyond either end): the end nearer the agent.
+    let first = if s0 != s1 {
+        s0 > s1
+    } else {
+        e0.dist(agent) <= e1.dist(agent)
+    };
+    let (entry, entry_sign, far, far_sign) = if first {
+        (e0, -1.0, e1, 1.0)
+    } else {
+        (e1, 1.0, e0, -1.0)
+    };
+    let entrance = Point2::new(
+        entry.x + entry_sign * ux * 0.35,
+        entry.y + entry_sign * uy * 0.35,
     );
+    let far_end = Point2::new(far.x + far_sign * ux * 0.8, far.y + far_sign * uy * 0.8);
     let direction = if floor <= 0 {
         Direction::Up
     } else {

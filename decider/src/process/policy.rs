@@ -13,7 +13,7 @@ use mfnp_shared::msg::{
 
 use super::map_features::{stair_region, surroundings, target_cells, MapWindow};
 use crate::candidates::{Candidate, CandidateSelector, LlmPick, Selection, SelectorConfig};
-use crate::inter_floor::{FloorGoal, FloorObservation, InterFloor, InterFloorConfig};
+use crate::inter_floor::{FloorGoal, FloorObservation, FloorState, InterFloor, InterFloorConfig};
 use crate::stair_policy::{CategorySet, PSource, StairInputs, StairPolicyConfig, TermSwitches};
 use crate::target::{TargetConfig, TargetDetector, TargetEvent, TargetEvidence, TargetState};
 use crate::Point2;
@@ -145,6 +145,9 @@ pub struct Policy {
     llm_pick: Option<LlmPick>,
     llm_floor_p: Option<f32>,
     block: Option<(Point2, f32)>,
+    at_entrance: bool,
+    traverse_goal: Option<Point2>,
+    flight: Option<(Point2, Point2)>,
 }
 
 fn event(kind: EventKind, values: &[f32], text: impl Into<String>) -> EventOut {
@@ -176,6 +179,9 @@ impl Policy {
             llm_pick: None,
             llm_floor_p: None,
             block: None,
+            at_entrance: false,
+            traverse_goal: None,
+            flight: None,
         }
     }
 
@@ -265,9 +271,22 @@ impl Policy {
         let region = stair_region(&inp.map, self.cfg.min_points, inp.agent, inp.floor);
         match floor_goal {
             FloorGoal::StairEntrance(p) => {
+                // At the foot of the flight: head up it (the state machine follows once the
+                // robot reports being on the stairs).
+                if p.dist(inp.agent) < 0.5 {
+                    self.at_entrance = true;
+                }
+                if self.at_entrance && region.is_some() {
+                    // At the foot of the flight the map shows the most of it: keep its axis.
+                    self.flight = region.map(|r| (r.entrance, r.far_end));
+                }
+                let (kind, point) = match (self.at_entrance, region) {
+                    (true, Some(r)) => (GOAL_STAIRS_TRAVERSE, r.far_end),
+                    _ => (GOAL_STAIRS_ENTRY, p),
+                };
                 let goal = GoalOut {
-                    kind: GOAL_STAIRS_ENTRY,
-                    point: p,
+                    kind,
+                    point,
                     radius_m: 0.3,
                     stop_at_goal: false,
                     block: None,
@@ -276,17 +295,24 @@ impl Policy {
                 return self.finish(goal, events, vlm_check, llm_candidates);
             }
             FloorGoal::StairFarEnd(p) => {
-                // The flight reveals itself as the agent climbs: aim at the farthest stair seen.
-                let far = region.map_or(p, |r| {
-                    if r.far_end.dist(inp.agent) > p.dist(inp.agent) {
-                        r.far_end
-                    } else {
-                        p
+                // Keep to the flight's axis as first mapped (the new floor's map knows little of
+                // it yet); past the far end while still on the stairs, keep walking along it.
+                let (e, f) = self.flight.unwrap_or(match self.inter.state() {
+                    FloorState::Climbing { region, .. } | FloorState::Descending { region, .. } => {
+                        (region.entrance, region.far_end)
                     }
+                    _ => (inp.agent, p),
                 });
+                let len = e.dist(f).max(1e-3);
+                let (ux, uy) = ((f.x - e.x) / len, (f.y - e.y) / len);
+                let mut goal_point = self.traverse_goal.unwrap_or(f);
+                if inp.on_stairs && goal_point.dist(inp.agent) < 0.6 {
+                    goal_point = Point2::new(goal_point.x + ux * 0.5, goal_point.y + uy * 0.5);
+                }
+                self.traverse_goal = Some(goal_point);
                 let goal = GoalOut {
                     kind: GOAL_STAIRS_TRAVERSE,
-                    point: far,
+                    point: goal_point,
                     radius_m: 0.3,
                     stop_at_goal: false,
                     block: self.block,
@@ -296,6 +322,9 @@ impl Policy {
             }
             FloorGoal::Explore => {
                 self.block = None;
+                self.at_entrance = false;
+                self.traverse_goal = None;
+                self.flight = None;
             }
         }
 
@@ -399,8 +428,24 @@ impl Policy {
             agent,
             &self.cfg.frontier,
             &mut self.scratch,
-        )
-        .ok()?;
+        );
+        let res = match res {
+            Ok(r) => r,
+            Err(e) => {
+                tracing::debug!(step = inp.step, error = %e, "no frontier extraction");
+                return None;
+            }
+        };
+        tracing::debug!(
+            step = inp.step,
+            floor = inp.floor,
+            candidates = res.candidates.len(),
+            frontier_cells = res.frontier_cells,
+            components = res.components,
+            dropped_small = res.dropped_small,
+            dropped_unreachable = res.dropped_unreachable,
+            "frontiers"
+        );
         let cands: Vec<Candidate> = res
             .candidates
             .iter()
