@@ -57,10 +57,16 @@ pub fn goal_spec(g: &NavGoal) -> Option<GoalSpec> {
     })
 }
 
-fn view(map: &LocalMap) -> MapView<'_> {
+/// The planner's view of a map; stairs are kept off unless the goal is to traverse them.
+fn view(map: &LocalMap, goal_kind: u8) -> MapView<'_> {
     let h = &map.header;
+    let stairs =
+        (0..h.channels as usize).find(|&c| h.channel_ids[c] == mfnp_shared::category::STAIRS);
     MapView {
         obstacle: map.channel(CH_OBSTACLE),
+        avoid: stairs
+            .filter(|_| goal_kind != GOAL_STAIRS_TRAVERSE)
+            .map(|c| map.channel(c)),
         rows: h.rows as usize,
         cols: h.cols as usize,
         origin_x: h.origin_x,
@@ -143,7 +149,7 @@ fn lockstep(
             (GOAL_STOP, _) => Action::Stop,
             (_, Some(spec)) => {
                 let out = nav.plan_discrete(
-                    &view(m),
+                    &view(m, g.kind),
                     &spec,
                     m.header.agent_x,
                     m.header.agent_y,
@@ -253,7 +259,7 @@ fn realtime(
                     g.kind == GOAL_STAIRS_TRAVERSE || state.is_some_and(|s| s.on_stairs != 0);
                 let limits = if stairs { VelocityLimits::STAIRS } else { trot };
                 let v = nav.plan_velocity(
-                    &view(m),
+                    &view(m, g.kind),
                     &spec,
                     m.header.agent_x,
                     m.header.agent_y,

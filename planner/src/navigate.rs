@@ -16,6 +16,9 @@ use crate::local_policy::{
 #[derive(Debug, Clone, Copy)]
 pub struct MapView<'a> {
     pub obstacle: &'a [u8],
+    /// Stair cells to keep off (a flight can only be walked from its ends), or None while the
+    /// goal is to climb or descend it.
+    pub avoid: Option<&'a [u8]>,
     pub rows: usize,
     pub cols: usize,
     pub origin_x: f32,
@@ -36,7 +39,7 @@ impl MapView<'_> {
     fn cell_of(&self, x: f32, y: f32) -> Option<(usize, usize)> {
         let (cx, cy) = self.to_cells(x, y);
         (cx >= 0.0 && cy >= 0.0 && (cx as usize) < self.cols && (cy as usize) < self.rows)
-            .then(|| (cy as usize, cx as usize))
+            .then_some((cy as usize, cx as usize))
     }
 }
 
@@ -52,23 +55,12 @@ pub struct GoalSpec {
     pub block: Option<(f32, f32, f32)>,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct NavParams {
     pub traversible: TraversibleParams,
     pub discrete: DiscreteParams,
     pub pursuit: PursuitParams,
     pub collision: CollisionParams,
-}
-
-impl Default for NavParams {
-    fn default() -> Self {
-        Self {
-            traversible: TraversibleParams::default(),
-            discrete: DiscreteParams::default(),
-            pursuit: PursuitParams::default(),
-            collision: CollisionParams::default(),
-        }
-    }
 }
 
 /// Collision marks of one floor: a world-fixed grid with its own origin.
@@ -160,6 +152,11 @@ impl Navigator {
                 if let Some((r, c)) = map.cell_of(x, y) {
                     self.window_marks[r * map.cols + c] = 1;
                 }
+            }
+        }
+        if let Some(avoid) = map.avoid.filter(|a| a.len() == n) {
+            for (m, &a) in self.window_marks.iter_mut().zip(avoid) {
+                *m |= u8::from(a > 0);
             }
         }
         if let Some((bx, by, br)) = goal.block {

@@ -44,7 +44,7 @@ impl<'a> MapWindow<'a> {
         let c = ((p.x - self.origin_x) / self.resolution_m).floor();
         let r = ((p.y - self.origin_y) / self.resolution_m).floor();
         (c >= 0.0 && r >= 0.0 && (c as usize) < self.cols && (r as usize) < self.rows)
-            .then(|| (r as usize, c as usize))
+            .then_some((r as usize, c as usize))
     }
 }
 

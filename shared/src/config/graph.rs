@@ -83,7 +83,7 @@ impl Default for TaskConfig {
 
 impl TaskConfig {
     pub(super) fn check(&self, p: &mut Problems) {
-        if !category::id_of(&self.target).is_some_and(|id| category::object_index(id).is_some()) {
+        if category::id_of(&self.target).is_none_or(|id| category::object_index(id).is_none()) {
             p.add(
                 "task.target",
                 format!("unknown object category {:?}", self.target),
@@ -126,13 +126,13 @@ impl Default for CameraConfig {
 
 impl CameraConfig {
     pub(super) fn check(&self, p: &mut Problems) {
-        if self.width == 0 || self.width > 640 || self.width % 2 != 0 {
+        if self.width == 0 || self.width > 640 || !self.width.is_multiple_of(2) {
             p.add(
                 "camera.width",
                 "must be even and 2..=640 (the frame message holds 640x480)",
             );
         }
-        if self.height == 0 || self.height > 480 || self.height % 2 != 0 {
+        if self.height == 0 || self.height > 480 || !self.height.is_multiple_of(2) {
             p.add("camera.height", "must be even and 2..=480");
         }
         p.range("camera.hfov_deg", self.hfov_deg as f64, 10.0, 170.0);

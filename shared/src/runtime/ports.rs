@@ -59,16 +59,14 @@ fn err(spec: &PubSubSpec, what: &str, e: impl Debug) -> RuntimeError {
     }
 }
 
+type PubSubFactory<T> =
+    iceoryx2::service::port_factory::publish_subscribe::PortFactory<ipc::Service, T, ()>;
+type EventFactory = iceoryx2::service::port_factory::event::PortFactory<ipc::Service>;
+
 fn open_services<T: Debug + ZeroCopySend + 'static>(
     node: &IpcNode,
     spec: &PubSubSpec,
-) -> Result<
-    (
-        iceoryx2::service::port_factory::publish_subscribe::PortFactory<ipc::Service, T, ()>,
-        iceoryx2::service::port_factory::event::PortFactory<ipc::Service>,
-    ),
-    RuntimeError,
-> {
+) -> Result<(PubSubFactory<T>, EventFactory), RuntimeError> {
     let name = service_name(spec)?;
     let pubsub = node
         .service_builder(&name)
