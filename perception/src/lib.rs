@@ -5,6 +5,7 @@ pub mod noise;
 mod process;
 pub mod sanitize;
 pub mod sim_lockstep;
+pub mod sim_realtime;
 pub mod source;
 pub mod test_pattern;
 

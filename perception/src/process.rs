@@ -25,10 +25,10 @@ pub fn make_source(cfg: &Config) -> Result<Box<dyn FrameSource>, String> {
              (the extension point is the FrameSource trait in perception/src/source.rs)"
                 .into(),
         ),
-        FrameSourceKind::Simulator | FrameSourceKind::Replay => Err(format!(
-            "perception.source = {:?} is not built into this binary yet",
-            cfg.perception.source
-        )),
+        FrameSourceKind::Simulator => Ok(Box::new(crate::sim_realtime::SimRealtime::new(cfg)?)),
+        FrameSourceKind::Replay => {
+            Err("perception.source = \"replay\": recording and replay are not implemented yet".into())
+        }
     }
 }
 

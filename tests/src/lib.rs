@@ -6,6 +6,7 @@ pub mod agent;
 pub mod building;
 pub mod consts;
 pub mod fmm;
+pub mod go1_emulator;
 pub mod nav;
 pub mod render;
 pub mod rng;

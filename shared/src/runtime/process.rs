@@ -14,6 +14,16 @@ pub struct ProcessArgs {
     pub rest: Vec<String>,
 }
 
+impl ProcessArgs {
+    /// For processes that take no flags of their own: anything left over is a mistake.
+    pub fn no_extra(&self) -> Result<(), String> {
+        match self.rest.first() {
+            None => Ok(()),
+            Some(a) => Err(format!("unknown argument {a:?} (usage: --config FILE)")),
+        }
+    }
+}
+
 /// Parses `--config PATH` (optional: without it every key takes its default) and returns the
 /// remaining arguments. Errors are printed by the caller.
 pub fn parse_args(args: impl IntoIterator<Item = String>) -> Result<ProcessArgs, String> {
@@ -39,13 +49,33 @@ pub fn parse_args(args: impl IntoIterator<Item = String>) -> Result<ProcessArgs,
     })
 }
 
-/// Runs a process: parses arguments, sets up tracing and signal handling, calls `body`, and maps
-/// its result to the exit code (0 ok, 1 runtime failure, 2 bad arguments or config).
+/// Runs a process that takes `--config FILE` only: see [`process_main_with_flags`].
 pub fn process_main<F>(name: &str, body: F) -> std::process::ExitCode
 where
     F: FnOnce(ProcessArgs, Shutdown) -> Result<(), Box<dyn std::error::Error>>,
 {
+    run_process(name, false, body)
+}
+
+/// Runs a process: parses arguments, sets up tracing and signal handling, calls `body`, and maps
+/// its result to the exit code (0 ok, 1 runtime failure, 2 bad arguments or config). The process's
+/// own flags are in `ProcessArgs::rest`.
+pub fn process_main_with_flags<F>(name: &str, body: F) -> std::process::ExitCode
+where
+    F: FnOnce(ProcessArgs, Shutdown) -> Result<(), Box<dyn std::error::Error>>,
+{
+    run_process(name, true, body)
+}
+
+fn run_process<F>(name: &str, accepts_flags: bool, body: F) -> std::process::ExitCode
+where
+    F: FnOnce(ProcessArgs, Shutdown) -> Result<(), Box<dyn std::error::Error>>,
+{
     let args = match parse_args(std::env::args().skip(1)) {
+        Ok(a) if !accepts_flags && !a.rest.is_empty() => {
+            eprintln!("{name}: {}", a.no_extra().err().unwrap_or_default());
+            return std::process::ExitCode::from(2);
+        }
         Ok(a) => a,
         Err(e) => {
             eprintln!("{name}: {e}");
