@@ -26,9 +26,9 @@ pub fn make_source(cfg: &Config) -> Result<Box<dyn FrameSource>, String> {
                 .into(),
         ),
         FrameSourceKind::Simulator => Ok(Box::new(crate::sim_realtime::SimRealtime::new(cfg)?)),
-        FrameSourceKind::Replay => {
-            Err("perception.source = \"replay\": recording and replay are not implemented yet".into())
-        }
+        FrameSourceKind::Replay => Err(
+            "perception.source = \"replay\": recording and replay are not implemented yet".into(),
+        ),
     }
 }
 

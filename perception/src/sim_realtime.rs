@@ -32,7 +32,11 @@ impl SimRealtime {
         let eps = crate::sim_lockstep::select_episodes(cfg)?;
         let ep = eps.first().ok_or("the episode set is empty")?;
         let world = Arc::new(World::generate(ep.building_seed));
-        let bind = cfg.sim.go1_emulator_addr.parse().map_err(|e| format!("sim.go1_emulator_addr: {e}"))?;
+        let bind = cfg
+            .sim
+            .go1_emulator_addr
+            .parse()
+            .map_err(|e| format!("sim.go1_emulator_addr: {e}"))?;
         let emulator = Go1Emulator::start(EmulatorConfig::new(bind), world.clone(), ep.start)
             .map_err(|e| format!("Go1 emulator on {bind}: {e}"))?;
         let intr = cfg.camera.intrinsics();
@@ -71,7 +75,11 @@ impl FrameSource for SimRealtime {
             min_depth_m: intr.min_depth_m,
             max_depth_m: intr.max_depth_m,
             pose: pose.into(),
-            flags: if self.seq == 1 { FRAME_FLAG_EPISODE_START } else { 0 },
+            flags: if self.seq == 1 {
+                FRAME_FLAG_EPISODE_START
+            } else {
+                0
+            },
             ..FrameHeader::default()
         };
         frame.header.episode.episode_id = 1;
@@ -85,9 +93,16 @@ impl FrameSource for SimRealtime {
             category: &mut frame.category[..n],
             instance: &mut self.instance[..n],
         };
-        self.renderer.render(&self.world.scene, &pose, &mut fm).map_err(|e| format!("render: {e:?}"))?;
+        self.renderer
+            .render(&self.world.scene, &pose, &mut fm)
+            .map_err(|e| format!("render: {e:?}"))?;
         frame.confidence[..n].fill(255);
-        self.noise.apply(self.seq, &self.instance[..n], &mut frame.category[..n], &mut frame.confidence[..n]);
+        self.noise.apply(
+            self.seq,
+            &self.instance[..n],
+            &mut frame.category[..n],
+            &mut frame.confidence[..n],
+        );
         Ok(Poll::Frame)
     }
 

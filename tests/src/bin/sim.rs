@@ -10,6 +10,7 @@ const USAGE: &str = "usage:
   mfnp-sim episodes --set val-mini|val|tune|START..END --out FILE.json
   mfnp-sim eval --set NAME --policy oracle|random --out DIR
   mfnp-sim render-map --seed S [--set NAME --episode ID [--policy oracle|random]] --out DIR
+  mfnp-sim go1-emulator [--bind HOST:PORT] [--seconds N] [--set NAME]
   mfnp-sim render-view --seed S --x X --y Y --floor F --yaw DEG --pitch DEG [--width W --height H] --out DIR";
 
 fn main() {
@@ -150,8 +151,38 @@ fn run(args: &[String]) -> Res<()> {
             }
         }
         "render-view" => render_view(&o)?,
+        "go1-emulator" => go1_emulator(&o)?,
         _ => return Err(format!("unknown command {cmd}")),
     }
+    Ok(())
+}
+
+/// The Go1 emulator on its own, at the start of the set's first episode, for `--seconds`.
+fn go1_emulator(o: &HashMap<String, String>) -> Res<()> {
+    use mfnp_sim::go1_emulator::{EmulatorConfig, Go1Emulator};
+    let bind: std::net::SocketAddr = o
+        .get("bind")
+        .map_or("127.0.0.1:18082", |s| s.as_str())
+        .parse()
+        .map_err(|_| "bad --bind")?;
+    let seconds: f64 = o
+        .get("seconds")
+        .map_or(Ok(60.0), |s| s.parse().map_err(|_| "bad --seconds"))?;
+    let set = set_of(o)?;
+    let ep = set.episodes.first().ok_or("empty set")?;
+    let world = std::sync::Arc::new(mfnp_sim::World::generate(ep.building_seed));
+    let emu = Go1Emulator::start(EmulatorConfig::new(bind), world, ep.start)
+        .map_err(|e| e.to_string())?;
+    println!(
+        "Go1 emulator on {} for {seconds} s (building {}, episode {})",
+        emu.local_addr(),
+        ep.building_seed,
+        ep.episode_id
+    );
+    std::thread::sleep(std::time::Duration::from_secs_f64(
+        seconds.clamp(0.0, 86_400.0),
+    ));
+    println!("{:?}", emu.stats());
     Ok(())
 }
 

@@ -14,7 +14,8 @@ pub struct Faults {
 }
 
 fn unit(seed: u64, tick: u64, salt: u64) -> f32 {
-    let mut x = seed ^ tick.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ salt.wrapping_mul(0xD6E8_FEB8_6659_FD93);
+    let mut x =
+        seed ^ tick.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ salt.wrapping_mul(0xD6E8_FEB8_6659_FD93);
     x ^= x >> 31;
     x = x.wrapping_mul(0xBF58_476D_1CE4_E5B9);
     x ^= x >> 29;
@@ -28,7 +29,14 @@ pub struct Outbox {
 
 impl Outbox {
     /// Sends `bytes` (possibly altered) and returns how many datagrams went out.
-    pub fn send(&mut self, sock: &UdpSocket, to: SocketAddr, bytes: &[u8], f: &Faults, tick: u64) -> u64 {
+    pub fn send(
+        &mut self,
+        sock: &UdpSocket,
+        to: SocketAddr,
+        bytes: &[u8],
+        f: &Faults,
+        tick: u64,
+    ) -> u64 {
         let mut sent = 0;
         let mut emit = |b: &[u8]| {
             if sock.send_to(b, to).is_ok() {

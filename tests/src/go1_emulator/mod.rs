@@ -74,17 +74,31 @@ pub struct Go1Emulator {
 }
 
 impl Go1Emulator {
-    pub fn start(cfg: EmulatorConfig, world: Arc<World>, start: AgentState) -> std::io::Result<Self> {
+    pub fn start(
+        cfg: EmulatorConfig,
+        world: Arc<World>,
+        start: AgentState,
+    ) -> std::io::Result<Self> {
         let sock = UdpSocket::bind(cfg.bind)?;
         sock.set_nonblocking(true)?;
         let local = sock.local_addr()?;
-        let shared = Arc::new(Mutex::new(Shared { agent: start, stats: EmulatorStats::default(), last_cmd: None, faults: cfg.faults.clone() }));
+        let shared = Arc::new(Mutex::new(Shared {
+            agent: start,
+            stats: EmulatorStats::default(),
+            last_cmd: None,
+            faults: cfg.faults.clone(),
+        }));
         let stop = Arc::new(AtomicBool::new(false));
         let (sh, st) = (shared.clone(), stop.clone());
         let thread = std::thread::Builder::new()
             .name("go1-emulator".into())
             .spawn(move || run(sock, cfg, world, sh, st))?;
-        Ok(Self { shared, stop, local, thread: Some(thread) })
+        Ok(Self {
+            shared,
+            stop,
+            local,
+            thread: Some(thread),
+        })
     }
 
     pub fn local_addr(&self) -> SocketAddr {
@@ -119,9 +133,17 @@ impl Drop for Go1Emulator {
 
 /// The velocity the dog would follow for a command, within the limits of the gait it can use.
 pub fn commanded_velocity(cmd: Option<&HighCmd>, on_stairs: bool) -> (f32, f32, f32) {
-    let Some(c) = cmd.filter(|c| c.mode == mode::WALK) else { return (0.0, 0.0, 0.0) };
-    let g = if on_stairs { gait::CLIMB_STAIR } else { c.gait_type };
-    let Some(lim) = gait_limits(g) else { return (0.0, 0.0, 0.0) };
+    let Some(c) = cmd.filter(|c| c.mode == mode::WALK) else {
+        return (0.0, 0.0, 0.0);
+    };
+    let g = if on_stairs {
+        gait::CLIMB_STAIR
+    } else {
+        c.gait_type
+    };
+    let Some(lim) = gait_limits(g) else {
+        return (0.0, 0.0, 0.0);
+    };
     let clamp = |v: f32, lo: f32, hi: f32| if v.is_finite() { v.clamp(lo, hi) } else { 0.0 };
     (
         clamp(c.velocity[0], lim.vx.min, lim.vx.max),
@@ -130,7 +152,13 @@ pub fn commanded_velocity(cmd: Option<&HighCmd>, on_stairs: bool) -> (f32, f32, 
     )
 }
 
-fn run(sock: UdpSocket, cfg: EmulatorConfig, world: Arc<World>, shared: Arc<Mutex<Shared>>, stop: Arc<AtomicBool>) {
+fn run(
+    sock: UdpSocket,
+    cfg: EmulatorConfig,
+    world: Arc<World>,
+    shared: Arc<Mutex<Shared>>,
+    stop: Arc<AtomicBool>,
+) {
     let period = Duration::from_secs_f32(1.0 / cfg.rate_hz.max(1.0));
     let mut next = Instant::now() + period;
     let mut buf = [0u8; 2048];
@@ -179,8 +207,13 @@ fn run(sock: UdpSocket, cfg: EmulatorConfig, world: Arc<World>, shared: Arc<Mute
             sh.stats.walking_ticks += 1;
         }
         sh.agent = agent;
-        let mode_now = sh.last_cmd.as_ref().filter(|_| fresh).map_or(mode::IDLE, |c| c.mode);
-        let bytes = state::high_state(&agent, (vx, vy, w), mode_now, on_stairs, tick).encode(cfg.state_crc);
+        let mode_now = sh
+            .last_cmd
+            .as_ref()
+            .filter(|_| fresh)
+            .map_or(mode::IDLE, |c| c.mode);
+        let bytes =
+            state::high_state(&agent, (vx, vy, w), mode_now, on_stairs, tick).encode(cfg.state_crc);
         let faults = sh.faults.clone();
         drop(sh);
         if let Some(p) = peer {
