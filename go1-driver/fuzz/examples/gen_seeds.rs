@@ -96,7 +96,11 @@ fn main() {
     assert_eq!(crc::datagram_crc(&c), 0x213A_E6F8, "vector C");
     let d = vector_d_state().encode(CrcForm::Encrypted);
     assert_eq!(crc::datagram_crc(&d), 0x42DC_6871, "vector D");
-    assert_eq!(&d[1083..], &0xAFAF_16D1u32.to_le_bytes(), "vector D, encrypted CRC");
+    assert_eq!(
+        &d[1083..],
+        &0xAFAF_16D1u32.to_le_bytes(),
+        "vector D, encrypted CRC"
+    );
 
     // A valid command asking for battery-off (0xA5 at byte 65), resealed: no encoder here can
     // make it, but the robot-side decoder has to face it.
@@ -110,10 +114,30 @@ fn main() {
     write(&dir, "decode_high_cmd", "vector-a", &a);
     write(&dir, "decode_high_cmd", "vector-b", &b);
     write(&dir, "decode_high_cmd", "vector-c", &c);
-    write(&dir, "decode_high_cmd", "vector-c-encrypted", &vector_c_cmd().encode_with(CrcForm::Encrypted));
+    write(
+        &dir,
+        "decode_high_cmd",
+        "vector-c-encrypted",
+        &vector_c_cmd().encode_with(CrcForm::Encrypted),
+    );
     write(&dir, "decode_high_cmd", "bms-off-a5", &off);
     write(&dir, "decode_high_state", "vector-d", &d);
-    write(&dir, "decode_high_state", "vector-d-plain", &vector_d_state().encode(CrcForm::Plain));
-    write(&dir, "decode_low", "low-cmd-default", &LowCmd::default().encode());
-    write(&dir, "decode_low", "low-state-default", &LowState::default().encode(CrcForm::Plain));
+    write(
+        &dir,
+        "decode_high_state",
+        "vector-d-plain",
+        &vector_d_state().encode(CrcForm::Plain),
+    );
+    write(
+        &dir,
+        "decode_low",
+        "low-cmd-default",
+        &LowCmd::default().encode(),
+    );
+    write(
+        &dir,
+        "decode_low",
+        "low-state-default",
+        &LowState::default().encode(CrcForm::Plain),
+    );
 }

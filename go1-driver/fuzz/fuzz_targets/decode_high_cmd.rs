@@ -27,7 +27,11 @@ fn check(data: &[u8]) -> bool {
             assert_eq!(again[..BMS_OFF], data[..BMS_OFF]);
             assert_eq!(again[BMS_OFF + 1..CRC], data[BMS_OFF + 1..CRC]);
             if data[BMS_OFF] == 0 {
-                assert_eq!(&again[..], data, "HighCmd decode/encode is not a byte round trip");
+                assert_eq!(
+                    &again[..],
+                    data,
+                    "HighCmd decode/encode is not a byte round trip"
+                );
             }
             let back = HighCmd::decode(&again).expect("re-encoded HighCmd rejected");
             assert_eq!(back.bms_off, 0);

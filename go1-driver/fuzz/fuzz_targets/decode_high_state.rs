@@ -12,7 +12,11 @@ fn check(data: &[u8]) -> bool {
         Ok(d) => {
             check_acceptance(data, HIGH_STATE_LEN, d.crc_form);
             let again = d.msg.encode(d.crc_form);
-            assert_eq!(&again[..], data, "HighState decode/encode is not a byte round trip");
+            assert_eq!(
+                &again[..],
+                data,
+                "HighState decode/encode is not a byte round trip"
+            );
             for wrong in wrong_length_neighbours(data) {
                 match HighState::decode(&wrong) {
                     Ok(_) => panic!("accepted a {}-byte HighState", wrong.len()),

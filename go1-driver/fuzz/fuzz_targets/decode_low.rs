@@ -13,9 +13,17 @@ fn check_state(data: &[u8]) -> bool {
     match LowState::decode(data) {
         Ok(d) => {
             check_acceptance(data, LOW_STATE_LEN, d.crc_form);
-            assert_eq!(&d.msg.encode(d.crc_form)[..], data, "LowState is not a byte round trip");
+            assert_eq!(
+                &d.msg.encode(d.crc_form)[..],
+                data,
+                "LowState is not a byte round trip"
+            );
             for wrong in wrong_length_neighbours(data) {
-                assert!(LowState::decode(&wrong).is_err(), "accepted a {}-byte LowState", wrong.len());
+                assert!(
+                    LowState::decode(&wrong).is_err(),
+                    "accepted a {}-byte LowState",
+                    wrong.len()
+                );
             }
             true
         }
@@ -35,9 +43,16 @@ fn check_cmd(data: &[u8]) -> bool {
             let again = d.cmd.encode();
             assert_eq!(again[CMD_BMS_OFF], 0, "bms.off passed through the codec");
             assert_eq!(again[..CMD_BMS_OFF], data[..CMD_BMS_OFF]);
-            assert_eq!(again[CMD_BMS_OFF + 1..LOW_CMD_LEN - 4], data[CMD_BMS_OFF + 1..LOW_CMD_LEN - 4]);
+            assert_eq!(
+                again[CMD_BMS_OFF + 1..LOW_CMD_LEN - 4],
+                data[CMD_BMS_OFF + 1..LOW_CMD_LEN - 4]
+            );
             for wrong in wrong_length_neighbours(data) {
-                assert!(LowCmd::decode(&wrong).is_err(), "accepted a {}-byte LowCmd", wrong.len());
+                assert!(
+                    LowCmd::decode(&wrong).is_err(),
+                    "accepted a {}-byte LowCmd",
+                    wrong.len()
+                );
             }
             true
         }
@@ -52,7 +67,10 @@ fuzz_target!(|data: &[u8]| {
     check_state(data);
     check_cmd(data);
     if let Some((frame, _)) = resealed(data, LOW_STATE_LEN) {
-        assert!(check_state(&frame), "a correctly sealed LowState was rejected");
+        assert!(
+            check_state(&frame),
+            "a correctly sealed LowState was rejected"
+        );
     }
     if let Some((frame, _)) = resealed(data, LOW_CMD_LEN) {
         assert!(check_cmd(&frame), "a correctly sealed LowCmd was rejected");

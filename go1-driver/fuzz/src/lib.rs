@@ -83,6 +83,10 @@ pub fn resealed(data: &[u8], n: usize) -> Option<(Vec<u8>, CrcForm)> {
     };
     b[n - 4..].copy_from_slice(&stored.to_le_bytes());
     // In the (rare) fixed point encrypt(c) == c the decoder rightly reports Plain.
-    let seen = if stored == computed { CrcForm::Plain } else { form };
+    let seen = if stored == computed {
+        CrcForm::Plain
+    } else {
+        form
+    };
     Some((b, seen))
 }
