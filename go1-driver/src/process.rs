@@ -101,7 +101,7 @@ fn to_request(cmd: &NavCmd, level_flag: u8) -> Option<Request> {
 #[derive(serde::Serialize)]
 struct FinalStats {
     link: crate::link::LinkStats,
-    send_gaps: crate::jitter::GapSummary,
+    send_gaps: mfnp_shared::runtime::LatencySummary,
     overruns: u64,
     deadman_events: u64,
     commands_received: u64,

@@ -17,7 +17,6 @@ pub mod bench;
 mod carve;
 pub mod channels;
 pub mod floor;
-mod latency;
 pub mod mapper;
 pub mod params;
 mod pixel;

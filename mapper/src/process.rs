@@ -125,7 +125,7 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
         .map_err(|e| e.to_string())?;
     let mut systemd = Systemd::from_env();
     let (mut seq, mut last_frame, mut episode, mut ready) = (0u64, 0u64, u32::MAX, false);
-    let (mut bad_frames, mut slow) = (0u64, crate::latency::Latency::default());
+    let (mut bad_frames, mut slow) = (0u64, mfnp_shared::runtime::LatencyHistogram::default());
     while !shutdown.requested() {
         systemd.pet(now_ns());
         let Some(frame) = frames.latest() else {
@@ -193,7 +193,7 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
             ready = true;
         }
     }
-    tracing::info!(maps = maps.sent, bad_frames, update_ms = ?slow.summary_ms(), "mapper stopping");
+    tracing::info!(maps = maps.sent, bad_frames, update = ?slow.summary(), "mapper stopping");
     Ok(())
 }
 

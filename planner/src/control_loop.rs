@@ -12,10 +12,11 @@ use mfnp_shared::msg::{
     LocalMap, NavCmd, NavGoal, RobotState, CH_OBSTACLE, CMD_DISCRETE, CMD_STAND, CMD_VELOCITY,
     GAIT_STAIRS, GAIT_TROT, GOAL_NONE, GOAL_STAIRS_TRAVERSE, GOAL_STOP, LINK_OK,
 };
-use mfnp_shared::runtime::{create_node, ms_to_ns, now_ns, Inlet, Outlet, Shutdown, Systemd};
+use mfnp_shared::runtime::{
+    create_node, ms_to_ns, now_ns, Inlet, LatencyHistogram, Outlet, Shutdown, Systemd,
+};
 use mfnp_shared::services;
 
-use crate::histogram::LatencyHistogram;
 use crate::local_policy::{Action, VelocityLimits};
 use crate::navigate::{GoalSpec, MapView, NavParams, Navigator};
 
@@ -259,6 +260,7 @@ fn realtime(
                     g.kind == GOAL_STAIRS_TRAVERSE || state.is_some_and(|s| s.on_stairs != 0);
                 let limits = if stairs { VelocityLimits::STAIRS } else { trot };
                 let v = nav.plan_velocity(
+                    m.header.seq ^ (u64::from(g.epoch) << 40) ^ (u64::from(g.kind) << 56),
                     &view(m, g.kind),
                     &spec,
                     m.header.agent_x,

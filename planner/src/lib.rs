@@ -14,7 +14,6 @@ pub mod fmm;
 pub mod fmm_cli;
 pub mod frontier;
 pub mod grid;
-pub mod histogram;
 pub mod inflate;
 pub mod local_policy;
 pub mod navigate;

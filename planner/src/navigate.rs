@@ -92,6 +92,7 @@ pub struct Navigator {
     collision: CollisionHandler,
     marks: HashMap<i32, Marks>,
     last: Option<(Action, f32, f32, i32)>,
+    field_key: Option<u64>,
 }
 
 impl Navigator {
@@ -109,6 +110,7 @@ impl Navigator {
             collision: CollisionHandler::new(params.collision),
             marks: HashMap::new(),
             last: None,
+            field_key: None,
         }
     }
 
@@ -118,6 +120,7 @@ impl Navigator {
         self.collision.reset_episode();
         self.policy.reset();
         self.last = None;
+        self.field_key = None;
     }
 
     /// New goal: the committed heading no longer applies.
@@ -261,8 +264,13 @@ impl Navigator {
     }
 
     /// One real-time tick: a velocity command within `limits`.
+    /// `key` identifies the map and goal the field was built for (e.g. map sequence and goal
+    /// epoch): while it is unchanged the distance field is reused and a tick costs only the
+    /// pursuit step, so the real-time loop re-solves at the map rate, not at its own rate.
+    #[allow(clippy::too_many_arguments)]
     pub fn plan_velocity(
         &mut self,
+        key: u64,
         map: &MapView,
         goal: &GoalSpec,
         x: f32,
@@ -271,11 +279,15 @@ impl Navigator {
         limits: &VelocityLimits,
     ) -> VelocityCommand {
         let pose = Self::pose_in(map, x, y, yaw);
-        if !self.prepare(map, goal, pose) {
-            return VelocityCommand {
-                blocked: true,
-                ..VelocityCommand::default()
-            };
+        if self.field_key != Some(key) {
+            self.field_key = None;
+            if !self.prepare(map, goal, pose) {
+                return VelocityCommand {
+                    blocked: true,
+                    ..VelocityCommand::default()
+                };
+            }
+            self.field_key = Some(key);
         }
         velocity_command(&self.fmm, &self.trav, pose, limits, &self.params.pursuit)
     }

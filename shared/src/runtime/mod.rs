@@ -2,6 +2,7 @@
 //! tracing, signals, systemd notification and the monotonic clock.
 
 mod clock;
+mod histogram;
 mod logging;
 mod node;
 mod ports;
@@ -10,6 +11,7 @@ mod shutdown;
 mod systemd;
 
 pub use clock::*;
+pub use histogram::*;
 pub use logging::*;
 pub use node::*;
 pub use ports::*;

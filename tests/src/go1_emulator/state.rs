@@ -32,7 +32,7 @@ pub fn high_state(
     s.foot_raise_height = 0.08;
     s.bms.soc = 90u8.saturating_sub((tick / 500_000) as u8);
     // Feet loaded: a trotting dog has two feet down at a time.
-    s.foot_force = if tick % 2 == 0 {
+    s.foot_force = if tick.is_multiple_of(2) {
         [120, 10, 10, 120]
     } else {
         [10, 120, 120, 10]

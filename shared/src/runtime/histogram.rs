@@ -1,4 +1,5 @@
-//! Loop latency histogram (1 us buckets up to 1 s): p50/p99/p99.9/max without storing samples.
+//! Latency histogram with 1 us buckets: p50/p99/p99.9/max without storing samples, so a loop can
+//! record every tick for hours. Used by the planner loop, the driver's send gaps and the mapper.
 
 #[derive(Debug, Clone)]
 pub struct LatencyHistogram {
@@ -8,16 +9,13 @@ pub struct LatencyHistogram {
 }
 
 impl Default for LatencyHistogram {
+    /// Buckets up to 1 s; slower samples land in the last bucket (and in `max_us`).
     fn default() -> Self {
-        Self {
-            buckets: vec![0; 1_000_001],
-            count: 0,
-            max_ns: 0,
-        }
+        Self::with_max_us(1_000_000)
     }
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 pub struct LatencySummary {
     pub count: u64,
     pub p50_us: u64,
@@ -27,6 +25,14 @@ pub struct LatencySummary {
 }
 
 impl LatencyHistogram {
+    pub fn with_max_us(max_us: usize) -> Self {
+        Self {
+            buckets: vec![0; max_us + 1],
+            count: 0,
+            max_ns: 0,
+        }
+    }
+
     pub fn record(&mut self, ns: u64) {
         let last = self.buckets.len() - 1;
         self.buckets[((ns / 1000) as usize).min(last)] += 1;
@@ -54,5 +60,23 @@ impl LatencyHistogram {
             p999_us: self.quantile(0.999),
             max_us: self.max_ns / 1000,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quantiles_of_a_regular_loop_with_one_spike() {
+        let mut h = LatencyHistogram::with_max_us(100_000);
+        for i in 0..1000 {
+            h.record(if i == 500 { 9_000_000 } else { 2_000_000 });
+        }
+        let s = h.summary();
+        assert_eq!(
+            (s.count, s.p50_us, s.p99_us, s.max_us),
+            (1000, 2000, 2000, 9000)
+        );
     }
 }
