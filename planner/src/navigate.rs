@@ -193,7 +193,12 @@ impl Navigator {
         {
             return false;
         }
-        let opts = SolveOptions::default();
+        // The local policies only read cells nearer the goal than the agent (the ring ahead and
+        // the descent path): the front can stop once the agent's cell is final.
+        let opts = SolveOptions {
+            stop_at: agent_rc.filter(|&(r, c)| r < map.rows && c < map.cols),
+            ..SolveOptions::default()
+        };
         self.fmm
             .solve(
                 &self.trav,
