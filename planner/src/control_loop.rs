@@ -231,6 +231,8 @@ fn realtime(
     let (mut seq, mut misses, mut next) = (0u64, 0u64, now_ns() + period_ns);
     let mut hist = LatencyHistogram::default();
     let mut next_log = now_ns() + 10_000_000_000;
+    // Ticks that stood still for want of [a fresh map, a goal, the robot link].
+    let mut why_stand = [0u64; 3];
     while !shutdown.requested() {
         let now = now_ns();
         if now < next {
@@ -254,6 +256,13 @@ fn realtime(
             gait: GAIT_TROT,
             ..NavCmd::default()
         };
+        if fresh_map.is_none() {
+            why_stand[0] += 1;
+        } else if goal.is_none_or(|g| goal_spec(&g).is_none()) {
+            why_stand[1] += 1;
+        } else if !link_ok {
+            why_stand[2] += 1;
+        }
         if let (Some(m), Some(g), true) = (fresh_map, goal, link_ok) {
             if let Some(spec) = goal_spec(&g) {
                 let stairs =
@@ -268,6 +277,17 @@ fn realtime(
                     m.header.agent_yaw,
                     &limits,
                 );
+                if seq % 20 == 0 {
+                    tracing::debug!(
+                        agent = ?(m.header.agent_x, m.header.agent_y, m.header.agent_yaw),
+                        goal = ?(g.x, g.y),
+                        vx = v.vx,
+                        yaw_rate = v.yaw_rate,
+                        reached = v.reached,
+                        blocked = v.blocked,
+                        "velocity"
+                    );
+                }
                 if !v.reached {
                     cmd = NavCmd {
                         kind: CMD_VELOCITY,
@@ -302,6 +322,6 @@ fn realtime(
             tracing::info!(ticks = seq, deadline_misses = misses, latency = ?hist.summary(), "planner");
         }
     }
-    tracing::info!(ticks = seq, deadline_misses = misses, latency = ?hist.summary(), "planner stopping");
+    tracing::info!(ticks = seq, deadline_misses = misses, stand_no_map = why_stand[0], stand_no_goal = why_stand[1], stand_no_link = why_stand[2], latency = ?hist.summary(), "planner stopping");
     Ok(())
 }

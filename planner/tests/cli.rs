@@ -89,6 +89,7 @@ fn errors_exit_2() {
     assert_eq!(o.status.code(), Some(2));
     let o = planner(&["bogus"]);
     assert_eq!(o.status.code(), Some(2));
-    let o = planner(&[]);
+    // Without a subcommand the binary is the planner process: a missing config is exit 2.
+    let o = planner(&["--config", "/nonexistent/mfnp.toml"]);
     assert_eq!(o.status.code(), Some(2));
 }

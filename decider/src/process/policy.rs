@@ -472,13 +472,16 @@ impl Policy {
         let sel = self
             .selector
             .select(inp.step, inp.agent, inp.target, self.set_id, &cands, pick);
+        let best_by_score = cands.first().map(|c| c.point);
         if !cands.is_empty() {
             *llm_out = Some((self.set_id, cands));
         }
         match sel {
             Selection::Candidate { point, .. } => Some(point),
             Selection::FreeExplore { point, .. } => point,
-            Selection::None => None,
+            // Every candidate's surroundings are mostly explored: the exclusion is meant to pick
+            // the next best, not to stop exploring, so take the best by score.
+            Selection::None => best_by_score,
         }
     }
 
