@@ -5,6 +5,7 @@ set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 out=${1:-out/ci-val-mini}
 rm -rf "$out"
+mkdir -p "$(dirname "$out")"
 ./target/release/mfnp eval --set val-mini --policy mfnp --out "$out" --jobs 2 2> "$out.log" || { tail -50 "$out.log"; exit 1; }
 floor=$(grep -v '^#' docs/eval-floor.txt | head -1)
 sr=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['sr'])" "$out/summary.json")
