@@ -5,82 +5,15 @@
 
 mod common;
 
-use std::net::UdpSocket;
-use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
-use std::sync::Arc;
+use std::sync::atomic::Ordering;
 use std::time::{Duration, Instant};
 
+use common::fake_robot::FakeRobot;
 use common::{wait_for, TestGraph};
-use mfnp_go1_driver::protocol::high_cmd::HighCmd;
-use mfnp_go1_driver::protocol::high_state::HighState;
-use mfnp_go1_driver::protocol::CrcForm;
 use mfnp_shared::config::{FrameSourceKind, RunMode};
 use mfnp_shared::msg::{LocalMap, NavCmd, CH_EXPLORED, CMD_VELOCITY};
 use mfnp_shared::runtime::{now_ns, Inlet};
 use mfnp_shared::services;
-
-/// A robot stand-in: answers every HighCmd with a HighState and counts what it got.
-struct FakeRobot {
-    port: u16,
-    cmds: Arc<AtomicU64>,
-    /// Largest forward velocity (mm/s) seen in a walking command.
-    max_vx_mm: Arc<AtomicU64>,
-    stop: Arc<AtomicBool>,
-    thread: Option<std::thread::JoinHandle<()>>,
-}
-
-impl FakeRobot {
-    fn start() -> Self {
-        let sock = UdpSocket::bind("127.0.0.1:0").expect("bind");
-        sock.set_read_timeout(Some(Duration::from_millis(50)))
-            .unwrap();
-        let port = sock.local_addr().unwrap().port();
-        let (cmds, max_vx_mm, stop) = (
-            Arc::new(AtomicU64::new(0)),
-            Arc::new(AtomicU64::new(0)),
-            Arc::new(AtomicBool::new(false)),
-        );
-        let (c, m, s) = (cmds.clone(), max_vx_mm.clone(), stop.clone());
-        let thread = std::thread::spawn(move || {
-            let mut buf = [0u8; 2048];
-            let state = HighState {
-                mode: 2,
-                ..HighState::default()
-            }
-            .encode(CrcForm::Encrypted);
-            // Bounded: the test ends it, and it ends itself after two minutes at the latest.
-            let end = Instant::now() + Duration::from_secs(120);
-            while !s.load(Ordering::Relaxed) && Instant::now() < end {
-                let Ok((n, from)) = sock.recv_from(&mut buf) else {
-                    continue;
-                };
-                if let Ok(d) = HighCmd::decode(&buf[..n]) {
-                    c.fetch_add(1, Ordering::Relaxed);
-                    if d.cmd.mode == 2 && d.cmd.velocity[0] > 0.0 {
-                        m.fetch_max((d.cmd.velocity[0] * 1000.0) as u64, Ordering::Relaxed);
-                    }
-                    let _ = sock.send_to(&state, from);
-                }
-            }
-        });
-        Self {
-            port,
-            cmds,
-            max_vx_mm,
-            stop,
-            thread: Some(thread),
-        }
-    }
-}
-
-impl Drop for FakeRobot {
-    fn drop(&mut self) {
-        self.stop.store(true, Ordering::Relaxed);
-        if let Some(t) = self.thread.take() {
-            let _ = t.join();
-        }
-    }
-}
 
 fn realtime_graph(tag: &str, robot_port: u16) -> TestGraph {
     TestGraph::new(tag, |c| {

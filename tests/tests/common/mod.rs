@@ -3,6 +3,8 @@
 //! cleaned up when dropped.
 #![allow(dead_code)]
 
+pub mod fake_robot;
+
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::sync::atomic::{AtomicU32, Ordering};
