@@ -62,3 +62,16 @@ fn nan_is_rejected() {
     let err = Config::parse("[decider]\nbeta = nan\n", "t").unwrap_err();
     assert!(err.to_string().contains("decider.beta"), "{err}");
 }
+
+#[test]
+fn every_config_in_the_repo_loads() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../config");
+    let mut n = 0;
+    for e in std::fs::read_dir(dir).unwrap().flatten() {
+        if e.path().extension().is_some_and(|x| x == "toml") {
+            Config::load(&e.path()).unwrap_or_else(|err| panic!("{}: {err}", e.path().display()));
+            n += 1;
+        }
+    }
+    assert!(n >= 2, "expected the example and the real-time configs, found {n}");
+}
