@@ -73,5 +73,8 @@ fn every_config_in_the_repo_loads() {
             n += 1;
         }
     }
-    assert!(n >= 2, "expected the example and the real-time configs, found {n}");
+    assert!(
+        n >= 2,
+        "expected the example and the real-time configs, found {n}"
+    );
 }
