@@ -4,6 +4,7 @@
 pub mod noise;
 mod process;
 pub mod sanitize;
+pub mod sim_camera;
 pub mod sim_lockstep;
 pub mod sim_realtime;
 pub mod source;

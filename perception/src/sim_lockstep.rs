@@ -14,17 +14,14 @@ use std::time::Duration;
 
 use mfnp_shared::config::Config;
 use mfnp_shared::msg::{
-    CameraFrame, EpisodeStep, FrameHeader, NavCmd, Pose3, RobotState, CMD_DISCRETE,
-    FRAME_FLAG_EPISODE_START, LINK_OK,
+    CameraFrame, EpisodeStep, NavCmd, Pose3, RobotState, CMD_DISCRETE, FRAME_FLAG_EPISODE_START,
+    LINK_OK,
 };
 use mfnp_shared::runtime::{create_node, ms_to_ns, now_ns, Inlet, Outlet, Shutdown, Systemd};
 use mfnp_shared::services;
-use mfnp_sim::{
-    episode, metrics, run_episode, Action, Episode, EpisodeResult, FrameMut, GoalEnv, Renderer,
-    World,
-};
+use mfnp_sim::{episode, metrics, run_episode, Action, Episode, EpisodeResult, GoalEnv, World};
 
-use crate::noise::NoiseModel;
+use crate::sim_camera::SimCamera;
 
 /// The episodes a config selects: the named set or seed range, then offset / stride / limit.
 pub fn select_episodes(cfg: &Config) -> Result<Vec<Episode>, String> {
@@ -70,10 +67,7 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
         states: Outlet::open(&node, services::ROBOT_STATE).map_err(|e| e.to_string())?,
         cmds: Inlet::open(&node, services::NAV_CMD).map_err(|e| e.to_string())?,
     };
-    let intr = cfg.camera.intrinsics();
-    let mut renderer = Renderer::new(intr).map_err(|e| format!("renderer: {e:?}"))?;
-    let mut instance = vec![0u16; intr.pixels()];
-    let mut noise = NoiseModel::new(&cfg.perception.noise);
+    let mut camera = SimCamera::new(cfg)?;
     let mut systemd = Systemd::from_env();
     systemd.ready();
     let mut out = std::fs::OpenOptions::new()
@@ -139,38 +133,14 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
                         );
                     }
                     let ok = ports.frames.publish_in_place(|f| {
-                        f.header = FrameHeader {
-                            seq,
-                            stamp_ns: now_ns(),
-                            episode: step,
-                            width: intr.width,
-                            height: intr.height,
-                            hfov_rad: intr.hfov_rad,
-                            min_depth_m: intr.min_depth_m,
-                            max_depth_m: intr.max_depth_m,
-                            pose: pose.into(),
-                            flags,
-                            _pad: 0,
-                        };
-                        let n = intr.pixels();
-                        let mut fm = FrameMut {
-                            rgb: &mut f.rgb[..3 * n],
-                            depth: &mut f.depth[..n],
-                            category: &mut f.category[..n],
-                            instance: &mut instance[..n],
-                        };
-                        if let Err(e) = renderer.render(&ctx.world.scene, &pose, &mut fm) {
-                            tracing::error!(error = ?e, "render failed");
-                            return false;
+                        match camera.capture(&ctx.world.scene, &pose, seq, now_ns(), step, flags, f)
+                        {
+                            Ok(()) => true,
+                            Err(e) => {
+                                tracing::error!(error = %e, "render failed");
+                                false
+                            }
                         }
-                        f.confidence[..n].fill(255);
-                        noise.apply(
-                            seq,
-                            &instance[..n],
-                            &mut f.category[..n],
-                            &mut f.confidence[..n],
-                        );
-                        true
                     });
                     if !ok {
                         aborted = true;

@@ -5,22 +5,18 @@
 
 use std::sync::Arc;
 
-use mfnp_shared::camera::Intrinsics;
 use mfnp_shared::config::Config;
-use mfnp_shared::msg::{CameraFrame, FrameHeader, FRAME_FLAG_EPISODE_START};
+use mfnp_shared::msg::{CameraFrame, EpisodeStep, FRAME_FLAG_EPISODE_START};
 use mfnp_sim::go1_emulator::{EmulatorConfig, Go1Emulator};
-use mfnp_sim::{FrameMut, Renderer, World};
+use mfnp_sim::World;
 
-use crate::noise::NoiseModel;
+use crate::sim_camera::SimCamera;
 use crate::source::{FrameSource, Poll};
 
 pub struct SimRealtime {
     world: Arc<World>,
     emulator: Go1Emulator,
-    renderer: Renderer,
-    intr: Intrinsics,
-    instance: Vec<u16>,
-    noise: NoiseModel,
+    camera: SimCamera,
     target: u8,
     period_ns: u64,
     next_ns: u64,
@@ -39,19 +35,15 @@ impl SimRealtime {
             .map_err(|e| format!("sim.go1_emulator_addr: {e}"))?;
         let emulator = Go1Emulator::start(EmulatorConfig::new(bind), world.clone(), ep.start)
             .map_err(|e| format!("Go1 emulator on {bind}: {e}"))?;
-        let intr = cfg.camera.intrinsics();
         tracing::info!(emulator = %emulator.local_addr(), episode = %ep.episode_id, target = %ep.object_category, "real-time simulation");
         Ok(Self {
-            renderer: Renderer::new(intr).map_err(|e| format!("renderer: {e:?}"))?,
-            instance: vec![0; intr.pixels()],
-            noise: NoiseModel::new(&cfg.perception.noise),
+            camera: SimCamera::new(cfg)?,
             target: ep.category_id,
             period_ns: (1e9 / cfg.sim.frame_rate_hz as f64) as u64,
             next_ns: 0,
             seq: 0,
             world,
             emulator,
-            intr,
         })
     }
 }
@@ -65,44 +57,27 @@ impl FrameSource for SimRealtime {
         let agent = self.emulator.agent().ok_or("the Go1 emulator stopped")?;
         let pose = agent.camera_pose();
         self.seq += 1;
-        let intr = self.intr;
-        frame.header = FrameHeader {
-            seq: self.seq,
-            stamp_ns: now_ns,
-            width: intr.width,
-            height: intr.height,
-            hfov_rad: intr.hfov_rad,
-            min_depth_m: intr.min_depth_m,
-            max_depth_m: intr.max_depth_m,
-            pose: pose.into(),
-            flags: if self.seq == 1 {
-                FRAME_FLAG_EPISODE_START
-            } else {
-                0
-            },
-            ..FrameHeader::default()
+        let episode = EpisodeStep {
+            episode_id: 1,
+            step: self.seq as u32,
+            frame_seq: self.seq,
+            target_category: self.target,
+            _pad: [0; 7],
         };
-        frame.header.episode.episode_id = 1;
-        frame.header.episode.step = self.seq as u32;
-        frame.header.episode.frame_seq = self.seq;
-        frame.header.episode.target_category = self.target;
-        let n = intr.pixels();
-        let mut fm = FrameMut {
-            rgb: &mut frame.rgb[..3 * n],
-            depth: &mut frame.depth[..n],
-            category: &mut frame.category[..n],
-            instance: &mut self.instance[..n],
+        let flags = if self.seq == 1 {
+            FRAME_FLAG_EPISODE_START
+        } else {
+            0
         };
-        self.renderer
-            .render(&self.world.scene, &pose, &mut fm)
-            .map_err(|e| format!("render: {e:?}"))?;
-        frame.confidence[..n].fill(255);
-        self.noise.apply(
+        self.camera.capture(
+            &self.world.scene,
+            &pose,
             self.seq,
-            &self.instance[..n],
-            &mut frame.category[..n],
-            &mut frame.confidence[..n],
-        );
+            now_ns,
+            episode,
+            flags,
+            frame,
+        )?;
         Ok(Poll::Frame)
     }
 
