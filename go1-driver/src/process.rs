@@ -11,7 +11,9 @@ use mfnp_shared::msg::{
     EventKind, NavCmd, PolicyEvent, RobotState, Text64, CMD_STAND, CMD_VELOCITY, GAIT_STAIRS,
     LINK_LOST, LINK_OK, LINK_WAITING,
 };
-use mfnp_shared::runtime::{create_node, ms_to_ns, now_ns, Inlet, Outlet, Shutdown, Systemd};
+use mfnp_shared::runtime::{
+    create_node, ms_to_ns, now_ns, Inlet, Outlet, Profiler, Shutdown, Systemd,
+};
 use mfnp_shared::services;
 
 use crate::jitter::GapHistogram;
@@ -128,8 +130,11 @@ pub fn run(cfg: &Config, opts: Options, shutdown: Shutdown) -> Result<(), String
         }
     }
     tracing::info!(robot = %opts.robot, local = %link.local_addr().map_or("?".into(), |a| a.to_string()), "go1-driver link open");
+    // Ready once the robot answers (the first accepted HighState); until then the loop already
+    // runs and sends stand-still commands, so a driver waiting for the robot is safe.
     let mut systemd = Systemd::from_env();
-    systemd.ready();
+    systemd.status(&format!("waiting for the robot at {}", opts.robot));
+    let mut ready = false;
     let period_ns = (1e9 / cfg.driver.rate_hz as f64) as u64;
     let state_period_ns = (1e9 / cfg.driver.state_rate_hz as f64) as u64;
     let link_timeout_ns = ms_to_ns(cfg.driver.link_timeout_ms);
@@ -143,9 +148,18 @@ pub fn run(cfg: &Config, opts: Options, shutdown: Shutdown) -> Result<(), String
         (LINK_WAITING, 0u64, start, 0u64);
     let (mut overruns, mut deadman_events, mut next_log) = (0u64, 0u64, start + 10_000_000_000);
     let mut shutdown_started = false;
+    let mut prof = Profiler::new("go1-driver", &cfg.profile);
+    let sp_hop = prof.span(
+        "cmd_hop",
+        "nav/cmd publish stamp -> taken by the send loop (IPC + wait for a 500 Hz tick)",
+    );
+    let sp_late = prof.span("tick_late", "scheduled send time -> loop wake-up");
+    let sp_gap = prof.span("send_gap", "HighCmd send -> the next one");
+    let mut last_send = 0u64;
     loop {
         rt::sleep_until(next);
         let now = now_ns();
+        prof.record(sp_late, now.saturating_sub(next));
         let now_d = Duration::from_nanos(now);
         if shutdown.requested() && !shutdown_started {
             tracing::info!("stop requested: standing still before exit");
@@ -154,6 +168,7 @@ pub fn run(cfg: &Config, opts: Options, shutdown: Shutdown) -> Result<(), String
             shutdown_started = true;
         }
         while let Some(c) = cmds.next() {
+            prof.record(sp_hop, now.saturating_sub(c.stamp_ns));
             if newest_cmd.is_none_or(|n| c.seq >= n.seq || c.stamp_ns > n.stamp_ns) {
                 newest_cmd = Some(*c);
             }
@@ -161,6 +176,11 @@ pub fn run(cfg: &Config, opts: Options, shutdown: Shutdown) -> Result<(), String
         if let Some(s) = link.receive_newest() {
             last_state = Some(s);
             last_state_ns = now;
+            if !ready {
+                systemd.ready();
+                systemd.status(&format!("robot link up ({})", opts.robot));
+                ready = true;
+            }
         }
         let status = match last_state {
             None => LINK_WAITING,
@@ -191,6 +211,11 @@ pub fn run(cfg: &Config, opts: Options, shutdown: Shutdown) -> Result<(), String
         let out = sup.tick(now_d, req.as_ref());
         link.send(&out.cmd.encode());
         gaps.record_send(now);
+        if last_send != 0 {
+            prof.record(sp_gap, now - last_send);
+        }
+        last_send = now;
+        prof.maybe_write(now);
         for ev in out.events.iter() {
             match ev {
                 Event::DeadmanExpired { late_by } => {
@@ -243,7 +268,7 @@ pub fn run(cfg: &Config, opts: Options, shutdown: Shutdown) -> Result<(), String
         deadman_events,
         commands_received: cmds.received(),
     };
-    tracing::info!(stats = %serde_json::to_string(&stats).unwrap_or_default(), "go1-driver stopped");
+    tracing::info!(stats = %serde_json::to_string(&stats).unwrap_or_default(), profile = %prof.log_line(), "go1-driver stopped");
     if let Some(p) = opts.stats_path {
         std::fs::write(&p, serde_json::to_string_pretty(&stats).unwrap_or_default())
             .map_err(|e| format!("{p}: {e}"))?;

@@ -2,11 +2,17 @@
 //!
 //! - `mfnp run [--config FILE]`: start and supervise the process graph.
 //! - `mfnp eval --set SET --policy NAME --out DIR [--config FILE] [--jobs N]`: run an episode set.
+//! - `mfnp soak [--duration SECS] [--out DIR] [--robot IP:PORT]`: faults on a schedule, checks.
+//! - `mfnp record` / `mfnp replay` / `mfnp recording info`: MCAP recordings (docs/recording.md).
 //! - `mfnp contract`: print the message contract (docs/contract.md).
+//! - `mfnp profile DIR [--svg OUT.svg]`: latency percentiles from the processes' profile files.
 //! - `mfnp config check FILE` / `mfnp config defaults`.
 
 mod child;
 mod eval;
+mod profile;
+mod record;
+mod soak;
 mod supervisor;
 
 use std::process::ExitCode;
@@ -14,10 +20,15 @@ use std::process::ExitCode;
 use mfnp_shared::config::Config;
 
 const USAGE: &str = "usage:
-  mfnp run [--config FILE] [--prefix P]
+  mfnp run [--config FILE] [--prefix P] [--profile DIR]
   mfnp eval --set val-mini|val|tune|START..END --policy NAME --out DIR [--config FILE] [--jobs N] [--limit N] [--noisy]
     policies: oracle random mfnp single-floor mfnp-no-time mfnp-no-objects mfnp-no-explored mfnp-no-llm
+  mfnp soak [--config FILE] [--duration SECS] [--out DIR] [--robot IP:PORT] [--seed N]
+  mfnp record [--config FILE] [--out FILE.mcap] [--prefix P]
+  mfnp replay --recording FILE.mcap [--config FILE] [--record OUT.mcap] [--pace mapper|recorded] [--prefix P]
+  mfnp recording info FILE.mcap
   mfnp contract
+  mfnp profile DIR [--svg OUT.svg] [--only SPAN,...]   (files from `mfnp run --profile DIR`)
   mfnp config check FILE | mfnp config defaults";
 
 fn main() -> ExitCode {
@@ -25,6 +36,11 @@ fn main() -> ExitCode {
     let result = match args.first().map(String::as_str) {
         Some("run") => supervisor::run_command(&args[1..]),
         Some("eval") => eval::eval_command(&args[1..]),
+        Some("soak") => soak::soak_command(&args[1..]),
+        Some("profile") => profile::profile_command(&args[1..]),
+        Some("record") => record::record_command(&args[1..]),
+        Some("replay") => record::replay_command(&args[1..]),
+        Some("recording") => record::recording_command(&args[1..]),
         Some("contract") => {
             print!("{}", mfnp_shared::msg::layout::render_markdown());
             Ok(())

@@ -15,6 +15,7 @@ const STABLE_AFTER: Duration = Duration::from_secs(60);
 pub fn run_command(args: &[String]) -> Result<(), String> {
     let mut config_path = None;
     let mut prefix = None;
+    let mut profile_dir = None;
     let mut it = args.iter();
     while let Some(a) = it.next() {
         match a.as_str() {
@@ -22,6 +23,9 @@ pub fn run_command(args: &[String]) -> Result<(), String> {
                 config_path = Some(PathBuf::from(it.next().ok_or("--config needs a path")?))
             }
             "--prefix" => prefix = Some(it.next().ok_or("--prefix needs a value")?.clone()),
+            "--profile" => {
+                profile_dir = Some(it.next().ok_or("--profile needs a directory")?.clone())
+            }
             other => return Err(format!("unknown argument {other:?}")),
         }
     }
@@ -31,6 +35,11 @@ pub fn run_command(args: &[String]) -> Result<(), String> {
     };
     if let Some(p) = prefix {
         cfg.graph.prefix = p;
+    }
+    if let Some(d) = profile_dir {
+        // Absolute, so that every child writes to the same place whatever its directory.
+        let d = std::path::absolute(&d).map_err(|e| format!("--profile {d}: {e}"))?;
+        cfg.profile.dir = d.display().to_string();
     }
     init_tracing("mfnp", &cfg.graph.log);
     let shutdown = Shutdown::install();
@@ -54,10 +63,54 @@ pub fn default_processes(cfg: &Config) -> Vec<String> {
 pub fn effective_config(cfg: &Config) -> Config {
     let mut c = cfg.clone();
     if c.graph.mode == RunMode::Realtime && c.perception.source == FrameSourceKind::Simulator {
-        // The simulated dog is the robot.
-        c.driver.robot = c.sim.go1_emulator_addr.clone();
+        // The simulated dog is the robot (or a fault proxy in front of it, in a soak).
+        c.driver.robot = if c.sim.robot_proxy_addr.is_empty() {
+            c.sim.go1_emulator_addr.clone()
+        } else {
+            c.sim.robot_proxy_addr.clone()
+        };
+    }
+    if c.launcher.processes.iter().any(|p| p == "recorder") && c.record.path.is_empty() {
+        // One name for the recorder and for the launcher that waits for the file.
+        c.record.path = mfnp_recorder::output_path(&c).display().to_string();
     }
     c
+}
+
+/// Holds back the other processes until the recorder has created its file, which it does only
+/// once every subscriber is in place: frames have no history, so a frame sent earlier is lost.
+struct RecorderGate {
+    path: PathBuf,
+    since: std::time::SystemTime,
+    started: Instant,
+    open: bool,
+}
+
+impl RecorderGate {
+    fn new(path: &str) -> Self {
+        Self {
+            path: PathBuf::from(path),
+            // File times are coarse (kernel ticks): allow for a stamp slightly before now.
+            since: std::time::SystemTime::now() - Duration::from_secs(1),
+            started: Instant::now(),
+            open: false,
+        }
+    }
+
+    fn open(&mut self) -> bool {
+        if !self.open {
+            let fresh = std::fs::metadata(&self.path)
+                .and_then(|m| m.modified())
+                .is_ok_and(|t| t >= self.since);
+            if fresh {
+                self.open = true;
+            } else if self.started.elapsed() > Duration::from_secs(10) {
+                tracing::warn!(path = %self.path.display(), "the recorder has not created its file; starting the graph anyway");
+                self.open = true;
+            }
+        }
+        self.open
+    }
 }
 
 pub fn bin_dir(cfg: &Config) -> Result<PathBuf, String> {
@@ -103,8 +156,13 @@ pub fn run_graph(cfg: &Config, shutdown: Shutdown) -> Result<GraphStatus, String
     let mut printed = false;
     let mut source_failed = false;
     let mut source_done = false;
+    let mut gate = names
+        .iter()
+        .any(|n| n == "recorder")
+        .then(|| RecorderGate::new(&cfg.record.path));
     while !shutdown.requested() && !source_done {
         let now = Instant::now();
+        let gate_open = gate.as_mut().is_none_or(RecorderGate::open);
         for c in children.iter_mut() {
             if let Some(child) = c.child.as_mut() {
                 if let Ok(Some(status)) = child.try_wait() {
@@ -144,6 +202,7 @@ pub fn run_graph(cfg: &Config, shutdown: Shutdown) -> Result<GraphStatus, String
                 && !c.finished
                 && !c.gave_up
                 && c.next_start.is_some_and(|t| now >= t)
+                && (gate_open || c.name == "recorder")
             {
                 match c.start() {
                     Ok(()) => {

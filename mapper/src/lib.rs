@@ -19,6 +19,7 @@ pub mod channels;
 pub mod floor;
 pub mod mapper;
 pub mod params;
+pub mod persist;
 mod pixel;
 pub mod process;
 mod project;

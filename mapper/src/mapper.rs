@@ -158,6 +158,15 @@ impl Mapper {
         (!self.floors.is_empty()).then_some(self.current)
     }
 
+    /// Puts back the floors of a snapshot (`crate::persist`) taken by an earlier instance for the
+    /// same episode. The floor tracker and the growth window start afresh.
+    pub fn restore(&mut self, r: crate::persist::Restored) {
+        self.origin = r.origin;
+        self.floors = r.floors;
+        self.current = r.current;
+        self.tracker.reset();
+    }
+
     /// All floors, indexed by floor id (creation order; 0 is the start floor).
     pub fn floors(&self) -> &[FloorMap] {
         &self.floors

@@ -12,9 +12,10 @@ use mfnp_shared::msg::{
     MAP_MAX_CHANNELS, SUMMARY_MAX_CATEGORIES,
 };
 use mfnp_shared::pose::CameraPose;
-use mfnp_shared::runtime::{create_node, now_ns, Inlet, Outlet, Shutdown, Systemd};
+use mfnp_shared::runtime::{create_node, now_ns, Inlet, Outlet, Profiler, Shutdown, Systemd};
 use mfnp_shared::services;
 
+use crate::persist::Persistence;
 use crate::{ChannelKind, Frame, MapParams, Mapper, WindowHeader};
 
 pub fn params_from_config(cfg: &Config) -> MapParams {
@@ -57,6 +58,8 @@ fn fill_header(
     *h = MapHeader {
         seq,
         stamp_ns: now,
+        frame_stamp_ns: frame.header.stamp_ns,
+        frame_received_ns: 0,
         episode: frame.header.episode,
         floor: w.floor_id as i32,
         num_floors: w.floor_count,
@@ -126,19 +129,50 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
     let mut systemd = Systemd::from_env();
     let (mut seq, mut last_frame, mut episode, mut ready) = (0u64, 0u64, u32::MAX, false);
     let (mut bad_frames, mut slow) = (0u64, mfnp_shared::runtime::LatencyHistogram::default());
+    let mut prof = Profiler::new("mapper", &cfg.profile);
+    let sp_age = prof.span(
+        "frame_age",
+        "camera frame capture stamp -> taken by the mapper (render, sanitise, IPC, wake-up)",
+    );
+    let sp_update = prof.span(
+        "update",
+        "map update of one frame (projection into the map)",
+    );
+    let sp_publish = prof.span(
+        "publish",
+        "local window copied into shared memory + map/semantic and map/summary sent",
+    );
+    let sp_frame_to_map = prof.span("frame_to_map", "frame capture stamp -> its map published");
+    // When the mapper took the current frame (carried in the map header).
+    let mut taken = 0u64;
+    let mut persist = Persistence::open(
+        &cfg.mapper.persist_dir,
+        cfg.mapper.persist_every_ms,
+        params.full_cells,
+        mapper.num_channels(),
+        params.window_cells,
+    );
+    systemd.status("waiting for the first camera/frame");
     while !shutdown.requested() {
         systemd.pet(now_ns());
         let Some(frame) = frames.latest() else {
+            prof.maybe_write(now_ns());
             frames.wait(Duration::from_millis(50));
             frames.drain_wakeups();
             continue;
         };
         let h = frame.header;
+        let is_new = h.seq != last_frame;
+        if is_new {
+            taken = now_ns();
+            prof.record(sp_age, taken.saturating_sub(h.stamp_ns));
+        }
         if h.episode.episode_id != episode
             || h.flags & FRAME_FLAG_EPISODE_START != 0 && h.seq != last_frame
         {
             mapper = Mapper::new(params.clone())?;
             episode = h.episode.episode_id;
+            persist.on_new_mapper(&mut mapper, episode);
         }
         if h.seq != last_frame {
             let n = frame.pixels();
@@ -160,8 +194,11 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
                 tracing::warn!(seq = h.seq, error = %e, bad_frames, "frame not mapped");
                 continue;
             }
-            slow.record(now_ns() - t0);
+            let took = now_ns() - t0;
+            slow.record(took);
+            prof.record(sp_update, took);
             last_frame = h.seq;
+            persist.after_update(now_ns(), &mapper, episode);
         }
         let now = now_ns();
         seq += 1;
@@ -170,6 +207,7 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
             |m| match mapper.copy_window(&mut m.cells[..mapper.window_len()]) {
                 Ok(w) => {
                     fill_header(&mut m.header, &w, &mapper, &frame, seq, now);
+                    m.header.frame_received_ns = taken;
                     true
                 }
                 Err(e) => {
@@ -188,12 +226,19 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
         {
             publish_full(out, &mapper, &frame, seq, now);
         }
+        let done = prof.record_since(sp_publish, now);
+        if is_new {
+            prof.record(sp_frame_to_map, done.saturating_sub(h.stamp_ns));
+        }
+        prof.maybe_write(done);
         if !ready {
             systemd.ready();
+            systemd.status("mapping");
             ready = true;
         }
     }
-    tracing::info!(maps = maps.sent, bad_frames, update = ?slow.summary(), "mapper stopping");
+    persist.save(now_ns(), &mapper, episode);
+    tracing::info!(maps = maps.sent, bad_frames, snapshots = persist.saves, update = ?slow.summary(), profile = %prof.log_line(), "mapper stopping");
     Ok(())
 }
 

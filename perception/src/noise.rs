@@ -41,7 +41,25 @@ impl NoiseModel {
         Self { cfg: cfg.clone() }
     }
 
+    /// What happens to instance `inst` in frame `seq`: 0 nothing, 1 missed, 2 confused,
+    /// 3 false positive (a picture read as a tv_monitor).
+    fn action(&self, seq: u64, inst: u16) -> u8 {
+        let r = unit(hash(self.cfg.seed ^ seq, inst as u64));
+        let c = &self.cfg;
+        if r < c.miss_rate {
+            1
+        } else if r < c.miss_rate + c.confusion_rate {
+            2
+        } else if r < c.miss_rate + c.confusion_rate + c.false_positive_rate {
+            3
+        } else {
+            0
+        }
+    }
+
     /// Applies the noise for frame `seq` in place. Changed pixels get a lower confidence.
+    /// Only object pixels with an instance id are touched; the decision is a pure function of
+    /// (seed, frame, instance), made once per run of equal instance ids.
     pub fn apply(
         &mut self,
         seq: u64,
@@ -52,47 +70,107 @@ impl NoiseModel {
         if !self.cfg.enabled {
             return;
         }
-        let seed = self.cfg.seed;
-        // One decision per instance and frame, cached for the run of equal ids that dominates.
-        let (mut last, mut action) = (u16::MAX, 0u8);
-        for i in 0..category.len() {
+        let n = category.len().min(instance.len()).min(confidence.len());
+        let mut i = 0;
+        while i < n {
             let inst = instance[i];
-            if inst == 0 || cat::object_index(category[i]).is_none() {
+            let run = instance[i..n]
+                .iter()
+                .position(|&x| x != inst)
+                .unwrap_or(n - i);
+            let (cats, confs) = (&mut category[i..i + run], &mut confidence[i..i + run]);
+            i += run;
+            if inst == 0 {
                 continue;
             }
-            if inst != last {
-                last = inst;
-                let r = unit(hash(seed ^ seq, inst as u64));
-                action = if r < self.cfg.miss_rate {
-                    1
-                } else if r < self.cfg.miss_rate + self.cfg.confusion_rate {
-                    2
-                } else if r < self.cfg.miss_rate
-                    + self.cfg.confusion_rate
-                    + self.cfg.false_positive_rate
-                {
-                    3
-                } else {
-                    0
-                };
+            let action = self.action(seq, inst);
+            if action == 0 {
+                continue;
             }
-            match action {
-                1 => {
-                    category[i] = cat::VOID;
-                    confidence[i] = 0;
+            for (c, q) in cats.iter_mut().zip(confs.iter_mut()) {
+                if cat::object_index(*c).is_none() {
+                    continue;
                 }
+                match action {
+                    1 => {
+                        *c = cat::VOID;
+                        *q = 0;
+                    }
+                    2 => {
+                        if let Some(to) = confusion_of(*c) {
+                            *c = to;
+                            *q = 180;
+                        }
+                    }
+                    _ if *c == cat::PICTURE => {
+                        *c = cat::TV_MONITOR;
+                        *q = 200;
+                    }
+                    _ => {}
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The per-pixel form the run-based `apply` must equal.
+    fn reference(cfg: &SegmentationNoise, seq: u64, inst: &[u16], cat_: &mut [u8], q: &mut [u8]) {
+        let m = NoiseModel::new(cfg);
+        for i in 0..cat_.len() {
+            if inst[i] == 0 || cat::object_index(cat_[i]).is_none() {
+                continue;
+            }
+            match m.action(seq, inst[i]) {
+                1 => (cat_[i], q[i]) = (cat::VOID, 0),
                 2 => {
-                    if let Some(c) = confusion_of(category[i]) {
-                        category[i] = c;
-                        confidence[i] = 180;
+                    if let Some(c) = confusion_of(cat_[i]) {
+                        (cat_[i], q[i]) = (c, 180);
                     }
                 }
-                3 if category[i] == cat::PICTURE => {
-                    category[i] = cat::TV_MONITOR;
-                    confidence[i] = 200;
-                }
+                3 if cat_[i] == cat::PICTURE => (cat_[i], q[i]) = (cat::TV_MONITOR, 200),
                 _ => {}
             }
+        }
+    }
+
+    #[test]
+    fn run_based_apply_equals_the_per_pixel_rule() {
+        let cfg = SegmentationNoise {
+            enabled: true,
+            miss_rate: 0.25,
+            confusion_rate: 0.25,
+            false_positive_rate: 0.25,
+            ..SegmentationNoise::default()
+        };
+        let mut x = 12345u64;
+        let mut next = || {
+            x = hash(x, 1);
+            x
+        };
+        let n = 5000;
+        // runs of instances (some 0), categories mixing structure and objects within a run
+        let mut inst = vec![0u16; n];
+        let mut cats = vec![0u8; n];
+        let mut i = 0;
+        while i < n {
+            let len = (next() % 40 + 1) as usize;
+            let id = (next() % 30) as u16;
+            for k in i..(i + len).min(n) {
+                inst[k] = id;
+                cats[k] = (next() % cat::NUM_IDS as u64) as u8;
+            }
+            i += len;
+        }
+        for seq in 0..20 {
+            let (mut a, mut qa) = (cats.clone(), vec![255u8; n]);
+            let (mut b, mut qb) = (cats.clone(), vec![255u8; n]);
+            NoiseModel::new(&cfg).apply(seq, &inst, &mut a, &mut qa);
+            reference(&cfg, seq, &inst, &mut b, &mut qb);
+            assert_eq!((a, qa), (b, qb), "frame {seq}");
         }
     }
 }

@@ -5,7 +5,9 @@ use std::time::Duration;
 
 use mfnp_shared::config::{Config, FrameSourceKind, RunMode};
 use mfnp_shared::msg::{CameraFrame, NavCmd, RobotState, CMD_DISCRETE};
-use mfnp_shared::runtime::{create_node, ms_to_ns, now_ns, Inlet, Outlet, Shutdown, Systemd};
+use mfnp_shared::runtime::{
+    create_node, ms_to_ns, now_ns, Inlet, Outlet, Profiler, Shutdown, Systemd,
+};
 use mfnp_shared::services;
 
 use crate::sanitize::Sanitizer;
@@ -26,9 +28,7 @@ pub fn make_source(cfg: &Config) -> Result<Box<dyn FrameSource>, String> {
                 .into(),
         ),
         FrameSourceKind::Simulator => Ok(Box::new(crate::sim_realtime::SimRealtime::new(cfg)?)),
-        FrameSourceKind::Replay => Err(
-            "perception.source = \"replay\": recording and replay are not implemented yet".into(),
-        ),
+        FrameSourceKind::Replay => Ok(Box::new(crate::replay::Replay::new(cfg)?)),
     }
 }
 
@@ -37,6 +37,7 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
         return crate::sim_lockstep::run(cfg, shutdown);
     }
     let mut source = make_source(cfg)?;
+    let mut segmenter = crate::segment::from_config(&cfg.perception)?;
     let node = create_node(&cfg.graph, "perception").map_err(|e| e.to_string())?;
     let mut frames =
         Outlet::<CameraFrame>::open(&node, services::CAMERA_FRAME).map_err(|e| e.to_string())?;
@@ -51,7 +52,19 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
     let mut ready = false;
     // Lockstep: the sequence number we wait for an answer to, and when the frame went out.
     let mut awaiting: Option<(u64, u64)> = None;
-    tracing::info!(source = source.name(), lockstep, "perception running");
+    let mut prof = Profiler::new("perception", &cfg.profile);
+    let sp_publish = prof.span(
+        "capture_to_publish",
+        "frame capture stamp -> camera/frame sent (render or segmentation, sanitise, send)",
+    );
+    let sp_period = prof.span("frame_gap", "camera/frame publication -> the next one");
+    let mut last_published = 0u64;
+    tracing::info!(
+        source = source.name(),
+        segmentation = segmenter.name(),
+        lockstep,
+        "perception running"
+    );
     while !shutdown.requested() {
         let now = now_ns();
         systemd.pet(now);
@@ -77,17 +90,22 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
             awaiting = None;
         }
         let mut produced = Ok(Poll::NotYet);
-        let mut seq = 0;
+        let (mut seq, mut stamp) = (0, 0);
         let sent = frames.publish_in_place(|frame| {
             produced = source.next_frame(now, frame);
             seq = frame.header.seq;
+            stamp = frame.header.stamp_ns;
             if produced != Ok(Poll::Frame) {
                 return false;
             }
-            match sanitizer.check(frame, expected) {
+            if let Err(why) = sanitizer.check(frame, expected) {
+                tracing::warn!(?why, seq, "frame dropped");
+                return false;
+            }
+            match segmenter.segment(frame, source.ground_truth().as_ref()) {
                 Ok(()) => true,
-                Err(why) => {
-                    tracing::warn!(?why, seq, "frame dropped");
+                Err(e) => {
+                    tracing::warn!(error = %e, seq, backend = segmenter.name(), "segmentation failed; frame dropped");
                     false
                 }
             }
@@ -105,6 +123,13 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
             Ok(Poll::Frame) if !sent => continue,
             Ok(Poll::Frame) => {}
         }
+        let published = now_ns();
+        prof.record(sp_publish, published.saturating_sub(stamp));
+        if last_published != 0 {
+            prof.record(sp_period, published - last_published);
+        }
+        last_published = published;
+        prof.maybe_write(published);
         if let Some(state) = source.robot_state(now) {
             states.publish(state);
         }
@@ -117,6 +142,6 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
         }
     }
     systemd.stopping();
-    tracing::info!(frames = frames.sent, stats = ?sanitizer.stats, "perception stopping");
+    tracing::info!(frames = frames.sent, stats = ?sanitizer.stats, profile = %prof.log_line(), "perception stopping");
     Ok(())
 }

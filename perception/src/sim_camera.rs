@@ -1,5 +1,6 @@
-//! The simulated camera as both simulator sources use it: render the scene into a loaned frame,
-//! fill its header, and apply the segmentation noise.
+//! The simulated camera as both simulator sources use it: render the scene into a loaned frame
+//! and fill its header. The category plane holds the ground truth; the segmentation backend
+//! (`crate::segment`) runs afterwards, given [`SimCamera::truth`] for the noise model.
 
 use mfnp_shared::camera::Intrinsics;
 use mfnp_shared::config::Config;
@@ -8,13 +9,12 @@ use mfnp_shared::pose::CameraPose;
 use mfnp_sim::scene::Scene;
 use mfnp_sim::{FrameMut, Renderer};
 
-use crate::noise::NoiseModel;
+use crate::segment::GroundTruth;
 
 pub struct SimCamera {
     renderer: Renderer,
     intr: Intrinsics,
     instance: Vec<u16>,
-    noise: NoiseModel,
 }
 
 impl SimCamera {
@@ -24,11 +24,10 @@ impl SimCamera {
             renderer: Renderer::new(intr).map_err(|e| format!("renderer: {e:?}"))?,
             intr,
             instance: vec![0; intr.pixels()],
-            noise: NoiseModel::new(&cfg.perception.noise),
         })
     }
 
-    /// Writes a whole frame in place: header, RGB, depth, labels, confidence.
+    /// Writes a whole frame in place: header, RGB, depth, ground-truth labels at confidence 255.
     #[allow(clippy::too_many_arguments)]
     pub fn capture(
         &mut self,
@@ -65,12 +64,13 @@ impl SimCamera {
             .render(scene, pose, &mut fm)
             .map_err(|e| format!("render: {e:?}"))?;
         frame.confidence[..n].fill(255);
-        self.noise.apply(
-            seq,
-            &self.instance[..n],
-            &mut frame.category[..n],
-            &mut frame.confidence[..n],
-        );
         Ok(())
+    }
+
+    /// The instance ids of the frame last captured.
+    pub fn truth(&self) -> GroundTruth<'_> {
+        GroundTruth {
+            instance: &self.instance,
+        }
     }
 }

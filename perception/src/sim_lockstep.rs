@@ -21,6 +21,7 @@ use mfnp_shared::runtime::{create_node, ms_to_ns, now_ns, Inlet, Outlet, Shutdow
 use mfnp_shared::services;
 use mfnp_sim::{episode, metrics, run_episode, Action, Episode, EpisodeResult, GoalEnv, World};
 
+use crate::segment::{self, Segmenter};
 use crate::sim_camera::SimCamera;
 
 /// The episodes a config selects: the named set or seed range, then offset / stride / limit.
@@ -57,6 +58,8 @@ struct Ports {
 
 pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
     let episodes = select_episodes(cfg)?;
+    // The segmentation backend first: a bad model is an error before anything starts.
+    let mut segmenter: Box<dyn Segmenter> = segment::from_config(&cfg.perception)?;
     let out_dir = PathBuf::from(&cfg.sim.out_dir);
     std::fs::create_dir_all(&out_dir).map_err(|e| format!("{}: {e}", out_dir.display()))?;
     let results_path = out_dir.join("results.jsonl");
@@ -133,11 +136,18 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
                         );
                     }
                     let ok = ports.frames.publish_in_place(|f| {
-                        match camera.capture(&ctx.world.scene, &pose, seq, now_ns(), step, flags, f)
-                        {
+                        let done = camera
+                            .capture(&ctx.world.scene, &pose, seq, now_ns(), step, flags, f)
+                            .map_err(|e| format!("render: {e}"))
+                            .and_then(|()| {
+                                segmenter.segment(f, Some(&camera.truth())).map_err(|e| {
+                                    format!("segmentation ({}): {e}", segmenter.name())
+                                })
+                            });
+                        match done {
                             Ok(()) => true,
                             Err(e) => {
-                                tracing::error!(error = %e, "render failed");
+                                tracing::error!(error = %e, "frame failed");
                                 false
                             }
                         }

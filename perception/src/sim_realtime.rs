@@ -10,6 +10,7 @@ use mfnp_shared::msg::{CameraFrame, EpisodeStep, FRAME_FLAG_EPISODE_START};
 use mfnp_sim::go1_emulator::{EmulatorConfig, Go1Emulator};
 use mfnp_sim::World;
 
+use crate::segment::GroundTruth;
 use crate::sim_camera::SimCamera;
 use crate::source::{FrameSource, Poll};
 
@@ -79,6 +80,10 @@ impl FrameSource for SimRealtime {
             frame,
         )?;
         Ok(Poll::Frame)
+    }
+
+    fn ground_truth(&self) -> Option<GroundTruth<'_>> {
+        Some(self.camera.truth())
     }
 
     fn name(&self) -> &'static str {

@@ -2,6 +2,8 @@
 
 use mfnp_shared::msg::{CameraFrame, NavCmd, RobotState};
 
+use crate::segment::GroundTruth;
+
 /// What a source did when asked for a frame.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Poll {
@@ -29,6 +31,12 @@ pub trait FrameSource {
 
     /// Robot state the source knows itself (a lockstep simulator has no driver to report it).
     fn robot_state(&self, _now_ns: u64) -> Option<RobotState> {
+        None
+    }
+
+    /// What the source knows about the frame last produced beyond the image (a simulator's
+    /// instance ids), for the ground-truth segmentation backend and its noise.
+    fn ground_truth(&self) -> Option<GroundTruth<'_>> {
         None
     }
 

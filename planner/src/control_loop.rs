@@ -1,7 +1,11 @@
 //! The planner process. Real time: a fixed-rate loop that reads the newest map, goal and robot
 //! state without waiting for any of them, always publishes a command (stand still without a
 //! valid goal, map or robot link), stamps valid-until for the driver's deadman, and keeps a
-//! latency histogram and a deadline-miss count. Lockstep: one discrete action per camera frame,
+//! latency histogram and a deadline-miss count. With `planner.wake_on_map` a new local map also
+//! starts a tick at once (the wait for the next tick listens on map/semantic), so a map is
+//! answered within its planning time rather than up to a period later; the next fixed-rate tick
+//! then follows one period after that, so commands never go out less often than `rate_hz`.
+//! Lockstep: one discrete action per camera frame,
 //! computed once the map and the decider's goal for that frame are in (evaluation only; the
 //! real-time loop never waits for the decider).
 
@@ -13,7 +17,8 @@ use mfnp_shared::msg::{
     GAIT_STAIRS, GAIT_TROT, GOAL_NONE, GOAL_STAIRS_TRAVERSE, GOAL_STOP, LINK_OK,
 };
 use mfnp_shared::runtime::{
-    create_node, ms_to_ns, now_ns, Inlet, LatencyHistogram, Outlet, Shutdown, Systemd,
+    create_node, ms_to_ns, now_ns, Inlet, LatencyHistogram, Outlet, Profiler, Shutdown, Systemd,
+    Waker,
 };
 use mfnp_shared::services;
 
@@ -85,8 +90,9 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
         Inlet::<RobotState>::open(&node, services::ROBOT_STATE).map_err(|e| e.to_string())?;
     let mut cmds = Outlet::<NavCmd>::open(&node, services::NAV_CMD).map_err(|e| e.to_string())?;
     let mut nav = Navigator::new(nav_params(cfg));
+    // Ready when the first input arrives (real time: robot/state, lockstep: a map), not before;
+    // the loops publish commands (stand still) from the start either way.
     let mut systemd = Systemd::from_env();
-    systemd.ready();
     let result = match cfg.graph.mode {
         RunMode::Lockstep => lockstep(
             cfg,
@@ -125,9 +131,24 @@ fn lockstep(
     let mut goal: Option<NavGoal> = None;
     let (mut answered, mut episode, mut seq) = (0u64, u32::MAX, 0u64);
     let mut hist = LatencyHistogram::default();
+    let mut prof = Profiler::new("planner", &_cfg.profile);
+    let sp_plan = prof.span(
+        "tick",
+        "one lockstep answer: plan the discrete action and publish",
+    );
+    let sp_replan = prof.span("replan", "traversible grid (inflation, marks) + FMM solve");
+    let sp_fmm = prof.span("fmm", "fast marching solve of the goal distance field");
+    systemd.status("waiting for the first map/semantic");
+    let mut ready = false;
     while !shutdown.requested() {
         systemd.pet(now_ns());
+        prof.maybe_write(now_ns());
         maps.refresh(&mut map);
+        if !ready && map.is_some() {
+            systemd.ready();
+            systemd.status("planning (lockstep)");
+            ready = true;
+        }
         while let Some(g) = goals.next() {
             goal = Some(*g);
         }
@@ -200,6 +221,11 @@ fn lockstep(
             ..NavCmd::default()
         });
         hist.record(now - t0);
+        prof.record(sp_plan, now - t0);
+        if let Some(t) = nav.take_replan_times() {
+            prof.record(sp_replan, t.total_ns);
+            prof.record(sp_fmm, t.fmm_ns);
+        }
         answered = frame;
     }
     tracing::info!(answers = seq, plan = ?hist.summary(), "planner (lockstep) stopping");
@@ -233,18 +259,84 @@ fn realtime(
     let mut next_log = now_ns() + 10_000_000_000;
     // Ticks that stood still for want of [a fresh map, a goal, the robot link].
     let mut why_stand = [0u64; 3];
+    let mut prof = Profiler::new("planner", &cfg.profile);
+    let sp_tick = prof.span(
+        "tick",
+        "one control tick: read inputs, plan (with any re-plan), publish nav/cmd",
+    );
+    let sp_replan = prof.span(
+        "replan",
+        "traversible grid (inflation, marks) + FMM solve, once per new map or goal",
+    );
+    let sp_fmm = prof.span("fmm", "fast marching solve of the goal distance field");
+    let sp_late = prof.span(
+        "tick_late",
+        "scheduled time of a fixed-rate tick -> its start (timer wake-up jitter)",
+    );
+    let sp_map_hop = prof.span(
+        "map_hop",
+        "map/semantic publish stamp -> taken by the planner (IPC + wait for a tick)",
+    );
+    let sp_f2c = prof.span(
+        "frame_to_cmd",
+        "camera frame capture stamp -> first nav/cmd computed from a map holding it",
+    );
+    let sp_r2c = prof.span(
+        "received_to_cmd",
+        "frame taken by the mapper -> first nav/cmd from its map (map update, map IPC, planning)",
+    );
+    let sp_gap = prof.span("cmd_gap", "nav/cmd publication -> the next one");
+    let (mut answered_map, mut last_sent, mut map_wakeups) = (0u64, 0u64, 0u64);
+    let waker = cfg.planner.wake_on_map.then(Waker::new).and_then(|w| {
+        w.map_err(|e| tracing::warn!(error = %e, "no map wake-ups: fixed rate only"))
+            .ok()
+    });
+    let map_waker = waker.as_ref().and_then(|w| {
+        w.attach(maps)
+            .map_err(|e| tracing::warn!(error = %e, "no map wake-ups: fixed rate only"))
+            .ok()
+    });
+    systemd.status("waiting for the first robot/state");
+    let mut ready = false;
     while !shutdown.requested() {
-        let now = now_ns();
-        if now < next {
-            std::thread::sleep(Duration::from_nanos(next - now));
+        // Sleep until the next tick; with wake_on_map a new map ends the sleep early.
+        let mut new_map = false;
+        loop {
+            let now = now_ns();
+            if now >= next {
+                break;
+            }
+            let Some(w) = &map_waker else {
+                std::thread::sleep(Duration::from_nanos(next - now));
+                continue;
+            };
+            w.wait(Duration::from_nanos(next - now));
+            if maps.refresh(&mut map) {
+                new_map = true;
+                break;
+            }
         }
         let t0 = now_ns();
-        maps.refresh(&mut map);
+        let early = t0 < next;
+        if early {
+            map_wakeups += 1;
+        } else {
+            prof.record(sp_late, t0 - next);
+        }
+        new_map |= maps.refresh(&mut map);
+        if let Some(m) = map.as_ref().filter(|_| new_map) {
+            prof.record(sp_map_hop, t0.saturating_sub(m.header.stamp_ns));
+        }
         if let Some(g) = goals.latest() {
             goal = Some(*g);
         }
         if let Some(s) = states.latest() {
             state = Some(*s);
+            if !ready {
+                systemd.ready();
+                systemd.status("planning (real time)");
+                ready = true;
+            }
         }
         let fresh_map = map
             .as_ref()
@@ -277,6 +369,10 @@ fn realtime(
                     m.header.agent_yaw,
                     &limits,
                 );
+                if let Some(t) = nav.take_replan_times() {
+                    prof.record(sp_replan, t.total_ns);
+                    prof.record(sp_fmm, t.fmm_ns);
+                }
                 if seq % 20 == 0 {
                     tracing::debug!(
                         agent = ?(m.header.agent_x, m.header.agent_y, m.header.agent_yaw),
@@ -307,21 +403,42 @@ fn realtime(
         cmd.stamp_ns = stamp;
         cmd.valid_until_ns = stamp + valid_ns;
         cmds.publish(cmd);
-        let took = now_ns() - t0;
+        let sent = now_ns();
+        let took = sent - t0;
         hist.record(took);
+        prof.record(sp_tick, took);
+        if last_sent != 0 {
+            prof.record(sp_gap, sent - last_sent);
+        }
+        last_sent = sent;
+        if let Some(m) = fresh_map.filter(|m| m.header.seq != answered_map) {
+            answered_map = m.header.seq;
+            if m.header.frame_stamp_ns != 0 {
+                prof.record(sp_f2c, sent.saturating_sub(m.header.frame_stamp_ns));
+            }
+            if m.header.frame_received_ns != 0 {
+                prof.record(sp_r2c, sent.saturating_sub(m.header.frame_received_ns));
+            }
+        }
         if took > period_ns {
             misses += 1;
         }
-        next += period_ns;
+        if early {
+            // A map-driven tick: the fixed-rate schedule restarts from it.
+            next = t0 + period_ns;
+        } else {
+            next += period_ns;
+        }
         if now_ns() > next + period_ns {
             next = now_ns() + period_ns;
         }
+        prof.maybe_write(sent);
         systemd.pet(stamp);
         if stamp > next_log {
             next_log = stamp + 10_000_000_000;
             tracing::info!(ticks = seq, deadline_misses = misses, latency = ?hist.summary(), "planner");
         }
     }
-    tracing::info!(ticks = seq, deadline_misses = misses, stand_no_map = why_stand[0], stand_no_goal = why_stand[1], stand_no_link = why_stand[2], latency = ?hist.summary(), "planner stopping");
+    tracing::info!(ticks = seq, deadline_misses = misses, map_wakeups, stand_no_map = why_stand[0], stand_no_goal = why_stand[1], stand_no_link = why_stand[2], latency = ?hist.summary(), profile = %prof.log_line(), "planner stopping");
     Ok(())
 }

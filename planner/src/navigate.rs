@@ -70,6 +70,14 @@ struct Marks {
     cells: HashMap<(i32, i32), ()>,
 }
 
+/// How long the last re-plan took (for the profiler): building the traversible grid (inflation,
+/// marks) plus the fast marching solve, and the solve alone.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct ReplanTimes {
+    pub total_ns: u64,
+    pub fmm_ns: u64,
+}
+
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DiscreteOutcome {
     pub action: Action,
@@ -93,6 +101,7 @@ pub struct Navigator {
     marks: HashMap<i32, Marks>,
     last: Option<(Action, f32, f32, i32)>,
     field_key: Option<u64>,
+    replan_times: Option<ReplanTimes>,
 }
 
 impl Navigator {
@@ -111,7 +120,13 @@ impl Navigator {
             marks: HashMap::new(),
             last: None,
             field_key: None,
+            replan_times: None,
         }
+    }
+
+    /// The timing of the re-plan since the last call, if there was one.
+    pub fn take_replan_times(&mut self) -> Option<ReplanTimes> {
+        self.replan_times.take()
     }
 
     /// Forget everything episode-specific.
@@ -139,6 +154,7 @@ impl Navigator {
 
     /// Builds traversible + goal field. Returns false if the goal or agent is off the map.
     fn prepare(&mut self, map: &MapView, goal: &GoalSpec, agent: Pose2) -> bool {
+        let start = std::time::Instant::now();
         let n = map.rows * map.cols;
         self.blocked.resize(n, 0);
         self.trav.resize(n, 0);
@@ -199,7 +215,9 @@ impl Navigator {
             stop_at: agent_rc.filter(|&(r, c)| r < map.rows && c < map.cols),
             ..SolveOptions::default()
         };
-        self.fmm
+        let fmm_start = std::time::Instant::now();
+        let ok = self
+            .fmm
             .solve(
                 &self.trav,
                 map.rows,
@@ -207,7 +225,12 @@ impl Navigator {
                 Sources::Mask(&self.goal_mask),
                 &opts,
             )
-            .is_ok()
+            .is_ok();
+        self.replan_times = Some(ReplanTimes {
+            total_ns: start.elapsed().as_nanos() as u64,
+            fmm_ns: fmm_start.elapsed().as_nanos() as u64,
+        });
+        ok
     }
 
     fn pose_in(map: &MapView, x: f32, y: f32, yaw: f32) -> Pose2 {

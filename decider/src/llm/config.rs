@@ -111,7 +111,9 @@ impl ClientConfig {
             backoff_max: Duration::from_secs(2),
             breaker_failures: 3,
             breaker_cooldown: Duration::from_secs(15),
-            max_tokens: 16,
+            // Room for a byte-level tokenizer spelling the JSON answer out (about 20 tokens);
+            // the grammar ends the answer early on real vocabularies.
+            max_tokens: 48,
             top_logprobs: 20,
             temperature: 1.0,
             seed: Some(7),

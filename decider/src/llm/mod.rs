@@ -9,6 +9,7 @@ pub mod png;
 pub mod prompts;
 pub mod query;
 pub mod response;
+pub mod stand_in;
 pub mod worker;
 
 pub use config::{ApiKey, ClientConfig, ServerKind};

@@ -12,7 +12,9 @@ use mfnp_shared::config::Config;
 use mfnp_shared::msg::{
     CameraFrame, LocalMap, MapSummary, NavGoal, PolicyEvent, RobotState, Text64,
 };
-use mfnp_shared::runtime::{create_node, now_ns, Inlet, Outlet, Received, Shutdown, Systemd};
+use mfnp_shared::runtime::{
+    create_node, now_ns, Inlet, Outlet, Profiler, Received, Shutdown, Systemd,
+};
 use mfnp_shared::services;
 
 use crate::candidates::LlmPick;
@@ -56,8 +58,31 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
     let (mut decided, mut seq, mut event_seq, mut ready) = (0u64, 0u64, 0u64, false);
     let mut pending_floor_query = 0u64;
     let mut pending_vlm: Option<u64> = None;
+    let mut prof = Profiler::new("decider", &cfg.profile);
+    let sp_hop = prof.span(
+        "map_hop",
+        "map/semantic publish stamp -> the decider starts its step (IPC, wake-up, summary wait)",
+    );
+    let sp_step = prof.span(
+        "policy_step",
+        "the policy's decision for one map (pure part)",
+    );
+    let sp_frontier = prof.span(
+        "frontier",
+        "frontier candidate extraction (planner library: frontiers, components, FMM scores)",
+    );
+    let sp_decide = prof.span(
+        "decide",
+        "whole step: LLM/VLM bookkeeping, policy, requests queued, nav/goal published",
+    );
+    let sp_f2g = prof.span(
+        "frame_to_goal",
+        "camera frame capture stamp -> its nav/goal published",
+    );
+    systemd.status("waiting for the first map/semantic and map/summary");
     while !shutdown.requested() {
         systemd.pet(now_ns());
+        prof.maybe_write(now_ns());
         maps.refresh(&mut map);
         while let Some(s) = summaries.next() {
             summary = Some(*s);
@@ -74,6 +99,8 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
             maps.wait(Duration::from_millis(5));
             continue;
         }
+        let step_start = now_ns();
+        prof.record(sp_hop, step_start.saturating_sub(h.stamp_ns));
         let target = if h.episode.target_category != 0 {
             h.episode.target_category
         } else {
@@ -99,6 +126,7 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
                 }
             }
         }
+        let policy_start = now_ns();
         let out = policy.step(&StepInput {
             episode_id: h.episode.episode_id,
             step,
@@ -109,6 +137,10 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
             agent: Point2::new(h.agent_x, h.agent_y),
             on_stairs: state.is_some_and(|st| st.on_stairs != 0),
         });
+        prof.record_since(sp_step, policy_start);
+        if let Some(ns) = policy.take_frontier_ns() {
+            prof.record(sp_frontier, ns);
+        }
         if let (Some(w), Some((set_id, cands))) = (&llm, &out.llm_candidates) {
             let elig =
                 crate::candidates::eligible(&crate::candidates::SelectorConfig::default(), cands);
@@ -187,6 +219,10 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
             epoch: g.epoch,
             ..NavGoal::default()
         });
+        let sent = prof.record_since(sp_decide, step_start);
+        if h.frame_stamp_ns != 0 {
+            prof.record(sp_f2g, sent.saturating_sub(h.frame_stamp_ns));
+        }
         for e in out.events {
             event_seq += 1;
             if e.kind == mfnp_shared::msg::EventKind::GoalChanged {
@@ -208,6 +244,7 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
         decided = h.seq;
         if !ready {
             systemd.ready();
+            systemd.status("deciding");
             ready = true;
         }
     }
@@ -217,5 +254,6 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
     if let Some(w) = &vlm {
         tracing::info!(counters = ?w.counters(), "vlm");
     }
+    tracing::info!(decisions = seq, profile = %prof.log_line(), "decider stopping");
     Ok(())
 }

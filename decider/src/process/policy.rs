@@ -148,6 +148,8 @@ pub struct Policy {
     at_entrance: bool,
     traverse_goal: Option<Point2>,
     flight: Option<(Point2, Point2)>,
+    /// How long the last frontier candidate extraction took (for the profiler).
+    frontier_ns: Option<u64>,
 }
 
 fn event(kind: EventKind, values: &[f32], text: impl Into<String>) -> EventOut {
@@ -182,7 +184,13 @@ impl Policy {
             at_entrance: false,
             traverse_goal: None,
             flight: None,
+            frontier_ns: None,
         }
+    }
+
+    /// The duration of the frontier extraction since the last call, if one ran.
+    pub fn take_frontier_ns(&mut self) -> Option<u64> {
+        self.frontier_ns.take()
     }
 
     fn reset(&mut self, episode: u32) {
@@ -420,6 +428,7 @@ impl Policy {
     ) -> Option<Point2> {
         let w = &inp.map;
         let agent = w.cell(inp.agent)?;
+        let started = std::time::Instant::now();
         let res = frontier_candidates(
             w.plane(0),
             w.plane(1),
@@ -429,6 +438,7 @@ impl Policy {
             &self.cfg.frontier,
             &mut self.scratch,
         );
+        self.frontier_ns = Some(started.elapsed().as_nanos() as u64);
         let res = match res {
             Ok(r) => r,
             Err(e) => {

@@ -4,7 +4,14 @@ use serde::{Deserialize, Serialize};
 
 use super::Problems;
 
-pub const PROCESS_NAMES: [&str; 5] = ["perception", "mapper", "planner", "decider", "go1-driver"];
+pub const PROCESS_NAMES: [&str; 6] = [
+    "perception",
+    "mapper",
+    "planner",
+    "decider",
+    "go1-driver",
+    "recorder",
+];
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]

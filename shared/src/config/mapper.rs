@@ -22,6 +22,10 @@ pub struct MapperConfig {
     pub growth_window: u32,
     /// Publish the full floor map every N updates (0 = never).
     pub full_map_every: u32,
+    /// Directory for the floor-map snapshot that survives a mapper restart ("" = off).
+    pub persist_dir: String,
+    /// Write the snapshot at most this often while the map changes (and always at exit).
+    pub persist_every_ms: u64,
 }
 
 impl Default for MapperConfig {
@@ -36,6 +40,8 @@ impl Default for MapperConfig {
             min_confidence: 0.5,
             growth_window: 10,
             full_map_every: 0,
+            persist_dir: String::new(),
+            persist_every_ms: 2000,
         }
     }
 }
@@ -87,6 +93,9 @@ impl MapperConfig {
         );
         if self.growth_window == 0 {
             p.add("mapper.growth_window", "must be >= 1");
+        }
+        if !(100..=600_000).contains(&self.persist_every_ms) {
+            p.add("mapper.persist_every_ms", "must be 100..=600000");
         }
     }
 }

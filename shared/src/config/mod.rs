@@ -9,6 +9,8 @@ mod launcher;
 mod mapper;
 mod perception;
 mod planner;
+mod profile;
+mod record;
 mod sim;
 mod validate;
 
@@ -19,6 +21,8 @@ pub use launcher::*;
 pub use mapper::*;
 pub use perception::*;
 pub use planner::*;
+pub use profile::*;
+pub use record::*;
 pub use sim::*;
 pub use validate::Problems;
 
@@ -37,6 +41,9 @@ pub struct Config {
     pub decider: DeciderConfig,
     pub driver: DriverConfig,
     pub launcher: LauncherConfig,
+    pub profile: ProfileConfig,
+    pub record: RecordConfig,
+    pub replay: ReplayConfig,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -101,6 +108,9 @@ impl Config {
         self.decider.check(&mut p);
         self.driver.check(&mut p);
         self.launcher.check(&mut p);
+        self.record.check(&mut p);
+        self.replay.check(&mut p);
+        self.profile.check(&mut p);
         p
     }
 

@@ -75,14 +75,28 @@ impl Default for SegmentationNoise {
     }
 }
 
+/// The ONNX segmentation backend (`segmentation = "onnx"`). The model takes one NCHW float input
+/// `[1, 3, input_height, input_width]` (RGB, each channel `(value / 255 - mean) / std`) and gives
+/// one NCHW float output `[1, K, h, w]` of per-class scores at any resolution; the per-pixel class
+/// is the argmax, its confidence the softmax probability, and the result is upsampled (nearest)
+/// to the frame.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct OnnxConfig {
     pub model_path: String,
-    /// Model class index -> our category name; indices not listed map to "void".
+    /// The class map: model class index -> our category name (`category.rs`: "floor", "stairs",
+    /// "chair", ...). Indices past the end of the list and entries "void" map to `void`.
     pub class_names: Vec<String>,
     pub input_width: u32,
     pub input_height: u32,
+    /// Per-channel (R, G, B) normalisation of values scaled to 0..1: `(v - mean) / std`.
+    pub mean: [f32; 3],
+    pub std: [f32; 3],
+    /// The output holds logits (softmax is applied for the confidence); `false` if the model
+    /// already ends in a Softmax and outputs probabilities.
+    pub apply_softmax: bool,
+    /// Pixels whose best class probability is below this are labelled `void` (confidence 0).
+    pub min_confidence: f32,
 }
 
 impl Default for OnnxConfig {
@@ -92,7 +106,73 @@ impl Default for OnnxConfig {
             class_names: Vec::new(),
             input_width: 160,
             input_height: 120,
+            // the usual ImageNet statistics most pretrained backbones expect
+            mean: [0.485, 0.456, 0.406],
+            std: [0.229, 0.224, 0.225],
+            apply_softmax: true,
+            min_confidence: 0.0,
         }
+    }
+}
+
+/// Largest model input side accepted (a sanity bound, not a hardware limit).
+pub const ONNX_MAX_INPUT_SIDE: u32 = 4096;
+
+impl OnnxConfig {
+    fn check(&self, p: &mut Problems, required: bool) {
+        if required && self.model_path.is_empty() {
+            p.add(
+                "perception.onnx.model_path",
+                "required when perception.segmentation = \"onnx\"",
+            );
+        }
+        if required && self.class_names.is_empty() {
+            p.add(
+                "perception.onnx.class_names",
+                "required when perception.segmentation = \"onnx\" (model class index -> category name)",
+            );
+        }
+        for (i, name) in self.class_names.iter().enumerate() {
+            if crate::category::id_of(name).is_none() {
+                p.add(
+                    &format!("perception.onnx.class_names[{i}]"),
+                    format!("unknown category {name:?}"),
+                );
+            }
+        }
+        let side = ONNX_MAX_INPUT_SIDE as f64;
+        p.range(
+            "perception.onnx.input_width",
+            self.input_width as f64,
+            1.0,
+            side,
+        );
+        p.range(
+            "perception.onnx.input_height",
+            self.input_height as f64,
+            1.0,
+            side,
+        );
+        for c in 0..3 {
+            p.range(
+                &format!("perception.onnx.mean[{c}]"),
+                self.mean[c] as f64,
+                -1e3,
+                1e3,
+            );
+            p.range(
+                &format!("perception.onnx.std[{c}]"),
+                self.std[c] as f64,
+                1e-6,
+                1e3,
+            );
+        }
+        p.range(
+            "perception.onnx.min_confidence",
+            self.min_confidence as f64,
+            0.0,
+            1.0,
+        );
     }
 }
 
@@ -118,19 +198,7 @@ impl PerceptionConfig {
                 "required when perception.source = \"replay\"",
             );
         }
-        if self.segmentation == SegmentationKind::Onnx && self.onnx.model_path.is_empty() {
-            p.add(
-                "perception.onnx.model_path",
-                "required when perception.segmentation = \"onnx\"",
-            );
-        }
-        for (i, name) in self.onnx.class_names.iter().enumerate() {
-            if crate::category::id_of(name).is_none() {
-                p.add(
-                    &format!("perception.onnx.class_names[{i}]"),
-                    format!("unknown category {name:?}"),
-                );
-            }
-        }
+        self.onnx
+            .check(p, self.segmentation == SegmentationKind::Onnx);
     }
 }

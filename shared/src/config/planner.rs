@@ -7,8 +7,11 @@ use super::Problems;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct PlannerConfig {
-    /// Real-time loop rate.
+    /// Real-time loop rate: a command goes out at least this often.
     pub rate_hz: f32,
+    /// Real time: also answer every new local map at once instead of at the next tick (the
+    /// fixed rate still holds between maps).
+    pub wake_on_map: bool,
     /// How long a command stays valid (the driver's deadman uses it).
     pub cmd_valid_ms: u64,
     /// Maps or poses older than this are stale: stand still.
@@ -28,6 +31,7 @@ impl Default for PlannerConfig {
     fn default() -> Self {
         Self {
             rate_hz: 20.0,
+            wake_on_map: true,
             cmd_valid_ms: 150,
             stale_ms: 1000,
             robot_radius_m: 0.18,

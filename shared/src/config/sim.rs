@@ -21,6 +21,9 @@ pub struct SimConfig {
     pub frame_rate_hz: f32,
     /// Real-time mode: the UDP address the Go1 emulator binds (the driver's `robot`).
     pub go1_emulator_addr: String,
+    /// Real-time mode: where the driver sends instead of the emulator when a fault-injecting
+    /// proxy sits in between (`mfnp soak` sets it; "" = straight to the emulator).
+    pub robot_proxy_addr: String,
     /// Lockstep: republish the current frame if no answer came within this time, so that a
     /// restarted process picks the episode up again.
     pub lockstep_resend_ms: u64,
@@ -38,6 +41,7 @@ impl Default for SimConfig {
             out_dir: "out/run".into(),
             frame_rate_hz: 10.0,
             go1_emulator_addr: "127.0.0.1:18082".into(),
+            robot_proxy_addr: String::new(),
             lockstep_resend_ms: 2000,
             building_seed: 1,
         }
@@ -68,6 +72,17 @@ impl SimConfig {
             p.add(
                 "sim.go1_emulator_addr",
                 "must be HOST:PORT with a numeric address",
+            );
+        }
+        if !self.robot_proxy_addr.is_empty()
+            && self
+                .robot_proxy_addr
+                .parse::<std::net::SocketAddr>()
+                .is_err()
+        {
+            p.add(
+                "sim.robot_proxy_addr",
+                "must be empty or HOST:PORT with a numeric address",
             );
         }
         if self.lockstep_resend_ms < 100 {

@@ -53,13 +53,13 @@ pub fn all_layouts() -> Vec<Layout> {
             header: FrameHeader, rgb: [u8; 921600], depth: [f32; 307200], category: [u8; 307200],
             confidence: [u8; 307200],
         }),
-        layout!(MapHeader, "mfnp::MapHeader.v1", {
-            seq: u64, stamp_ns: u64, episode: EpisodeStep, floor: i32, num_floors: u32, rows: u32,
+        layout!(MapHeader, "mfnp::MapHeader.v2", {
+            seq: u64, stamp_ns: u64, frame_stamp_ns: u64, frame_received_ns: u64, episode: EpisodeStep, floor: i32, num_floors: u32, rows: u32,
             cols: u32, channels: u32, resolution_m: f32, origin_x: f32, origin_y: f32, floor_z: f32,
             agent_x: f32, agent_y: f32, agent_yaw: f32, channel_ids: [u8; 24],
         }),
-        layout!(LocalMap, "mfnp::LocalMap.v1", { header: MapHeader, cells: [u8; 5529600] }),
-        layout!(FullMap, "mfnp::FullMap.v1", { header: MapHeader, cells: [u8; 22118400] }),
+        layout!(LocalMap, "mfnp::LocalMap.v2", { header: MapHeader, cells: [u8; 5529600] }),
+        layout!(FullMap, "mfnp::FullMap.v2", { header: MapHeader, cells: [u8; 22118400] }),
         layout!(MapSummary, "mfnp::MapSummary.v1", {
             seq: u64, stamp_ns: u64, episode: EpisodeStep, floor: i32, num_floors: u32,
             explored_m2: f32, explored_growth: f32, growth_window: u32, category_cells: [u32; 32],
@@ -90,8 +90,8 @@ pub fn all_layouts() -> Vec<Layout> {
 pub fn service_payloads() -> Vec<(services::PubSubSpec, &'static str)> {
     vec![
         (services::CAMERA_FRAME, "mfnp::CameraFrame.v1"),
-        (services::MAP_SEMANTIC, "mfnp::LocalMap.v1"),
-        (services::MAP_FULL, "mfnp::FullMap.v1"),
+        (services::MAP_SEMANTIC, "mfnp::LocalMap.v2"),
+        (services::MAP_FULL, "mfnp::FullMap.v2"),
         (services::MAP_SUMMARY, "mfnp::MapSummary.v1"),
         (services::ROBOT_STATE, "mfnp::RobotState.v1"),
         (services::NAV_GOAL, "mfnp::NavGoal.v1"),
@@ -106,9 +106,9 @@ const _: () = {
     use std::mem::{align_of, size_of};
     assert!(size_of::<FrameHeader>() == 88 && align_of::<FrameHeader>() == 8);
     assert!(size_of::<CameraFrame>() == 88 + 921_600 + 4 * 307_200 + 2 * 307_200);
-    assert!(size_of::<MapHeader>() == 112 && align_of::<MapHeader>() == 8);
-    assert!(size_of::<LocalMap>() == 112 + MAP_MAX_CHANNELS * LOCAL_MAP_CELLS * LOCAL_MAP_CELLS);
-    assert!(size_of::<FullMap>() == 112 + MAP_MAX_CHANNELS * FULL_MAP_CELLS * FULL_MAP_CELLS);
+    assert!(size_of::<MapHeader>() == 128 && align_of::<MapHeader>() == 8);
+    assert!(size_of::<LocalMap>() == 128 + MAP_MAX_CHANNELS * LOCAL_MAP_CELLS * LOCAL_MAP_CELLS);
+    assert!(size_of::<FullMap>() == 128 + MAP_MAX_CHANNELS * FULL_MAP_CELLS * FULL_MAP_CELLS);
     assert!(size_of::<NavCmd>() == 72 && size_of::<NavGoal>() == 80);
     assert!(size_of::<RobotState>() == 120 && size_of::<PolicyEvent>() == 144);
     assert!(size_of::<MapSummary>() == 200);

@@ -18,10 +18,17 @@ pub const CH_FIRST_OBJECT: usize = 4;
 
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
-#[type_name("mfnp::MapHeader.v1")]
+#[type_name("mfnp::MapHeader.v2")]
 pub struct MapHeader {
     pub seq: u64,
+    /// CLOCK_MONOTONIC nanoseconds when the map was published.
     pub stamp_ns: u64,
+    /// `stamp_ns` of the newest camera frame integrated into this map (its capture time), for
+    /// frame-to-command latency; 0 when unknown.
+    pub frame_stamp_ns: u64,
+    /// When the mapper took that frame from `camera/frame` (CLOCK_MONOTONIC); 0 when unknown.
+    /// `frame_received_ns - frame_stamp_ns` is the camera's (or simulator's) own latency.
+    pub frame_received_ns: u64,
     pub episode: EpisodeStep,
     /// Floor index (0 = the floor the run started on; negative below it).
     pub floor: i32,
@@ -54,7 +61,7 @@ impl MapHeader {
 /// Channel-major `channels x rows x cols` u8 cells.
 #[repr(C)]
 #[derive(Debug, ZeroCopySend)]
-#[type_name("mfnp::LocalMap.v1")]
+#[type_name("mfnp::LocalMap.v2")]
 pub struct LocalMap {
     pub header: MapHeader,
     pub cells: [u8; MAP_MAX_CHANNELS * LOCAL_MAP_CELLS * LOCAL_MAP_CELLS],
@@ -62,7 +69,7 @@ pub struct LocalMap {
 
 #[repr(C)]
 #[derive(Debug, ZeroCopySend)]
-#[type_name("mfnp::FullMap.v1")]
+#[type_name("mfnp::FullMap.v2")]
 pub struct FullMap {
     pub header: MapHeader,
     pub cells: [u8; MAP_MAX_CHANNELS * FULL_MAP_CELLS * FULL_MAP_CELLS],

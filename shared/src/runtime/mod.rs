@@ -7,8 +7,10 @@ mod logging;
 mod node;
 mod ports;
 mod process;
+mod profile;
 mod shutdown;
 mod systemd;
+mod wake;
 
 pub use clock::*;
 pub use histogram::*;
@@ -16,5 +18,7 @@ pub use logging::*;
 pub use node::*;
 pub use ports::*;
 pub use process::*;
+pub use profile::*;
 pub use shutdown::*;
 pub use systemd::*;
+pub use wake::*;

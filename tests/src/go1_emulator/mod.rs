@@ -8,7 +8,7 @@
 mod faults;
 mod state;
 
-pub use faults::Faults;
+pub use faults::{Faults, Outbox};
 
 use std::net::{SocketAddr, UdpSocket};
 use std::sync::atomic::{AtomicBool, Ordering};

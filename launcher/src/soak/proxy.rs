@@ -1,0 +1,231 @@
+//! The fault proxy: sits on the wire between the go1-driver and the robot (the simulator's Go1
+//! emulator here, the real dog in hardware-in-the-loop), forwards both ways with scheduled loss,
+//! duplication, corruption and reordering, and watches what the driver sends: every datagram's
+//! arrival time and the velocity it commands, before any fault is applied.
+
+use std::collections::VecDeque;
+use std::net::{SocketAddr, UdpSocket};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::{Arc, Mutex};
+use std::thread::JoinHandle;
+use std::time::Duration;
+
+use mfnp_go1_driver::protocol::HighCmd;
+use mfnp_shared::runtime::now_ns;
+use mfnp_sim::go1_emulator::{Faults, Outbox};
+
+/// The driver's datagrams of the last seconds, for the stand-still check after a planner kill.
+const RECENT: usize = 8192;
+
+#[derive(Debug, Clone, Copy)]
+pub struct Seen {
+    pub t_ns: u64,
+    /// Decoded and commanding motion (any velocity or yaw rate above 1 mm/s or 1 mrad/s).
+    pub moving: bool,
+    pub valid: bool,
+}
+
+#[derive(Default)]
+pub struct WireStats {
+    pub from_driver: u64,
+    pub undecodable_from_driver: u64,
+    pub from_robot: u64,
+    /// Largest gap between two driver datagrams, and when it ended.
+    pub max_gap_ns: u64,
+    pub max_gap_at_ns: u64,
+    pub gaps_over_20ms: u64,
+    pub recent: VecDeque<Seen>,
+}
+
+pub struct Proxy {
+    /// Where the driver sends (the driver's `robot` address).
+    pub driver_side: SocketAddr,
+    pub stats: Arc<Mutex<WireStats>>,
+    pub to_robot_faults: Arc<Mutex<Faults>>,
+    pub to_driver_faults: Arc<Mutex<Faults>>,
+    /// Gaps are not counted before this time (the driver is being killed and restarted).
+    pub ignore_gaps_until_ns: Arc<AtomicU64>,
+    stop: Arc<AtomicBool>,
+    threads: Vec<JoinHandle<()>>,
+}
+
+impl Proxy {
+    pub fn start(robot: SocketAddr) -> Result<Self, String> {
+        let driver_sock = UdpSocket::bind("127.0.0.1:0").map_err(|e| format!("proxy bind: {e}"))?;
+        let bind_any = if robot.ip().is_loopback() {
+            "127.0.0.1:0"
+        } else {
+            "0.0.0.0:0"
+        };
+        let robot_sock = UdpSocket::bind(bind_any).map_err(|e| format!("proxy bind: {e}"))?;
+        for s in [&driver_sock, &robot_sock] {
+            s.set_read_timeout(Some(Duration::from_millis(50)))
+                .map_err(|e| e.to_string())?;
+        }
+        let driver_side = driver_sock.local_addr().map_err(|e| e.to_string())?;
+        let stats = Arc::new(Mutex::new(WireStats::default()));
+        let to_robot_faults = Arc::new(Mutex::new(Faults::default()));
+        let to_driver_faults = Arc::new(Mutex::new(Faults::default()));
+        let ignore = Arc::new(AtomicU64::new(0));
+        let stop = Arc::new(AtomicBool::new(false));
+        let driver_addr: Arc<Mutex<Option<SocketAddr>>> = Arc::new(Mutex::new(None));
+        let mut threads = Vec::new();
+        {
+            let (ds, rs) = (
+                driver_sock.try_clone().map_err(|e| e.to_string())?,
+                robot_sock.try_clone().map_err(|e| e.to_string())?,
+            );
+            let (stats, faults, ignore, stop, daddr) = (
+                stats.clone(),
+                to_robot_faults.clone(),
+                ignore.clone(),
+                stop.clone(),
+                driver_addr.clone(),
+            );
+            threads.push(std::thread::spawn(move || {
+                driver_to_robot(&ds, &rs, robot, &stats, &faults, &ignore, &stop, &daddr)
+            }));
+        }
+        {
+            let (stats, faults, stop, daddr) = (
+                stats.clone(),
+                to_driver_faults.clone(),
+                stop.clone(),
+                driver_addr.clone(),
+            );
+            threads.push(std::thread::spawn(move || {
+                robot_to_driver(&robot_sock, &driver_sock, &stats, &faults, &stop, &daddr)
+            }));
+        }
+        Ok(Self {
+            driver_side,
+            stats,
+            to_robot_faults,
+            to_driver_faults,
+            ignore_gaps_until_ns: ignore,
+            stop,
+            threads,
+        })
+    }
+
+    pub fn set_faults(&self, f: &Faults) {
+        for m in [&self.to_robot_faults, &self.to_driver_faults] {
+            if let Ok(mut g) = m.lock() {
+                *g = f.clone();
+            }
+        }
+    }
+
+    /// The driver's datagrams seen since `t_ns`.
+    pub fn since(&self, t_ns: u64) -> Vec<Seen> {
+        self.stats
+            .lock()
+            .map(|s| {
+                s.recent
+                    .iter()
+                    .filter(|x| x.t_ns >= t_ns)
+                    .copied()
+                    .collect()
+            })
+            .unwrap_or_default()
+    }
+
+    pub fn stop(mut self) {
+        self.stop.store(true, Ordering::Relaxed);
+        for t in self.threads.drain(..) {
+            let _ = t.join();
+        }
+    }
+}
+
+fn faults_now(m: &Mutex<Faults>) -> Faults {
+    m.lock().map(|f| f.clone()).unwrap_or_default()
+}
+
+#[allow(clippy::too_many_arguments)]
+fn driver_to_robot(
+    from: &UdpSocket,
+    to: &UdpSocket,
+    robot: SocketAddr,
+    stats: &Mutex<WireStats>,
+    faults: &Mutex<Faults>,
+    ignore_until: &AtomicU64,
+    stop: &AtomicBool,
+    driver_addr: &Mutex<Option<SocketAddr>>,
+) {
+    let mut buf = [0u8; 2048];
+    let (mut out, mut tick, mut last) = (Outbox::default(), 0u64, 0u64);
+    while !stop.load(Ordering::Relaxed) {
+        let Ok((n, src)) = from.recv_from(&mut buf) else {
+            continue;
+        };
+        let t = now_ns();
+        if let Ok(mut d) = driver_addr.lock() {
+            *d = Some(src);
+        }
+        let decoded = HighCmd::decode(&buf[..n]).ok();
+        let moving = decoded.as_ref().is_some_and(|d| {
+            let c = &d.cmd;
+            c.velocity[0].abs() > 1e-3 || c.velocity[1].abs() > 1e-3 || c.yaw_speed.abs() > 1e-3
+        });
+        if let Ok(mut s) = stats.lock() {
+            s.from_driver += 1;
+            if decoded.is_none() {
+                s.undecodable_from_driver += 1;
+            }
+            let ignored = t < ignore_until.load(Ordering::Relaxed);
+            if last > 0 && !ignored {
+                let gap = t - last;
+                if gap > 20_000_000 {
+                    s.gaps_over_20ms += 1;
+                }
+                if gap > s.max_gap_ns {
+                    s.max_gap_ns = gap;
+                    s.max_gap_at_ns = t;
+                }
+            }
+            if s.recent.len() == RECENT {
+                s.recent.pop_front();
+            }
+            s.recent.push_back(Seen {
+                t_ns: t,
+                moving,
+                valid: decoded.is_some(),
+            });
+        }
+        last = t;
+        tick += 1;
+        out.send(to, robot, &buf[..n], &faults_now(faults), tick);
+    }
+}
+
+fn robot_to_driver(
+    from: &UdpSocket,
+    to: &UdpSocket,
+    stats: &Mutex<WireStats>,
+    faults: &Mutex<Faults>,
+    stop: &AtomicBool,
+    driver_addr: &Mutex<Option<SocketAddr>>,
+) {
+    let mut buf = [0u8; 2048];
+    let (mut out, mut tick) = (Outbox::default(), 0u64);
+    while !stop.load(Ordering::Relaxed) {
+        let Ok((n, _)) = from.recv_from(&mut buf) else {
+            continue;
+        };
+        if let Ok(mut s) = stats.lock() {
+            s.from_robot += 1;
+        }
+        let Some(dst) = driver_addr.lock().ok().and_then(|d| *d) else {
+            continue;
+        };
+        tick += 1;
+        out.send(
+            to,
+            dst,
+            &buf[..n],
+            &faults_now(faults),
+            tick.wrapping_add(1 << 40),
+        );
+    }
+}

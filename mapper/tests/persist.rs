@@ -1,0 +1,130 @@
+//! A mapper restart loses no floor map: the snapshot restores every floor byte for byte, and a
+//! damaged snapshot is an error, not a panic.
+
+use mfnp_mapper::persist::{self, Persistence};
+use mfnp_mapper::synth::Scene;
+use mfnp_mapper::{MapParams, Mapper};
+use mfnp_shared::camera::Intrinsics;
+use mfnp_shared::category;
+use mfnp_shared::pose::CameraPose;
+
+fn mapped() -> Mapper {
+    let k = Intrinsics::default();
+    let mut scene = Scene::default();
+    scene
+        .floor(0.0)
+        .push([3.0, -6.0, 0.0], [3.1, 6.0, 2.5], category::WALL)
+        .push([1.5, -0.5, 0.0], [2.0, 0.5, 0.8], category::BED)
+        .push([-2.0, 1.0, 0.0], [-1.0, 2.0, 0.3], category::STAIRS);
+    let mut m = Mapper::new(MapParams::default()).unwrap();
+    for yaw in [0.0f32, 90.0, 180.0, 270.0] {
+        let p = CameraPose {
+            x: 0.2,
+            y: -0.1,
+            z: 0.88,
+            yaw: yaw.to_radians(),
+            pitch: -0.2,
+        };
+        m.update(&scene.render(&k, &p).frame(), &p).unwrap();
+    }
+    m
+}
+
+fn geometry(m: &Mapper) -> (usize, usize, usize) {
+    let p = m.params();
+    (p.full_cells, m.num_channels(), p.window_cells)
+}
+
+#[test]
+fn a_snapshot_restores_every_floor_byte_for_byte() {
+    let m = mapped();
+    let bytes = persist::encode(&m, 7);
+    let full = m.floors()[0].data().len();
+    assert!(
+        bytes.len() * 10 < full,
+        "snapshot {} B for a {full} B floor",
+        bytes.len()
+    );
+    let (n, ch, w) = geometry(&m);
+    let r = persist::decode(&bytes, n, ch, w).unwrap();
+    assert_eq!(r.episode, 7);
+    let mut back = Mapper::new(MapParams::default()).unwrap();
+    back.restore(r);
+    assert_eq!(back.origin(), m.origin());
+    assert_eq!(back.current_floor(), m.current_floor());
+    assert_eq!(back.floors().len(), m.floors().len());
+    for (a, b) in m.floors().iter().zip(back.floors()) {
+        assert!(a.data() == b.data(), "floor {} differs", a.id());
+        assert_eq!(a.explored_cells(), b.explored_cells());
+        assert_eq!(a.height_m(), b.height_m());
+        assert_eq!(a.window_offset(), b.window_offset());
+    }
+    assert!(m.floors()[0].explored_cells() > 1000);
+}
+
+#[test]
+fn damaged_snapshots_are_errors() {
+    let m = mapped();
+    let (n, ch, w) = geometry(&m);
+    let bytes = persist::encode(&m, 1);
+    for cut in [0, 4, 20, bytes.len() / 2, bytes.len() - 1] {
+        assert!(
+            persist::decode(&bytes[..cut], n, ch, w).is_err(),
+            "cut {cut}"
+        );
+    }
+    let mut bad = bytes.clone();
+    bad[0] ^= 1;
+    assert!(persist::decode(&bad, n, ch, w)
+        .err()
+        .unwrap()
+        .contains("magic"));
+    let mut longer = bytes.clone();
+    longer.push(0);
+    assert!(persist::decode(&longer, n, ch, w).is_err());
+    assert!(
+        persist::decode(&bytes, n / 2, ch, w).is_err(),
+        "other geometry"
+    );
+    // Arbitrary bytes after a valid header never panic.
+    for seed in 0..200u32 {
+        let mut b = bytes[..40.min(bytes.len())].to_vec();
+        let mut x = seed.wrapping_mul(2_654_435_761) | 1;
+        for _ in 0..(seed as usize * 7) {
+            x ^= x << 13;
+            x ^= x >> 17;
+            x ^= x << 5;
+            b.push(x as u8);
+        }
+        let _ = persist::decode(&b, n, ch, w);
+    }
+}
+
+#[test]
+fn the_process_side_restores_only_its_own_episode_and_sets_aside_garbage() {
+    let dir = std::env::temp_dir().join(format!("mfnp-persist-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let m = mapped();
+    let (n, ch, w) = geometry(&m);
+    persist::save(&dir, &m, 3).unwrap();
+    let d = dir.to_str().unwrap();
+
+    let mut other = Mapper::new(MapParams::default()).unwrap();
+    Persistence::open(d, 1000, n, ch, w).on_new_mapper(&mut other, 4);
+    assert!(
+        other.floors().is_empty(),
+        "another episode's floors restored"
+    );
+
+    let mut same = Mapper::new(MapParams::default()).unwrap();
+    Persistence::open(d, 1000, n, ch, w).on_new_mapper(&mut same, 3);
+    assert_eq!(same.floors().len(), 1);
+    assert!(same.floors()[0].data() == m.floors()[0].data());
+
+    std::fs::write(persist::snapshot_path(&dir), b"garbage").unwrap();
+    let mut fresh = Mapper::new(MapParams::default()).unwrap();
+    Persistence::open(d, 1000, n, ch, w).on_new_mapper(&mut fresh, 3);
+    assert!(fresh.floors().is_empty());
+    assert!(persist::snapshot_path(&dir).with_extension("bad").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}
