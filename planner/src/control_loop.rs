@@ -48,6 +48,9 @@ pub fn direct_action(x: f32, y: f32, yaw: f32, gx: f32, gy: f32) -> Action {
     }
 }
 
+/// Yaw rate of the real-time look-around turn when the decider has no goal (rad/s).
+const LOOK_AROUND_YAW_RATE: f32 = 0.5;
+
 pub fn goal_spec(g: &NavGoal) -> Option<GoalSpec> {
     if matches!(g.kind, GOAL_NONE | GOAL_STOP)
         || !(g.x.is_finite() && g.y.is_finite() && g.radius_m.is_finite())
@@ -259,6 +262,7 @@ fn realtime(
     let mut next_log = now_ns() + 10_000_000_000;
     // Ticks that stood still for want of [a fresh map, a goal, the robot link].
     let mut why_stand = [0u64; 3];
+    let mut looked_around = 0u64;
     let mut prof = Profiler::new("planner", &cfg.profile);
     let sp_tick = prof.span(
         "tick",
@@ -350,7 +354,7 @@ fn realtime(
         };
         if fresh_map.is_none() {
             why_stand[0] += 1;
-        } else if goal.is_none_or(|g| goal_spec(&g).is_none()) {
+        } else if goal.is_none_or(|g| goal_spec(&g).is_none() && g.kind != GOAL_NONE) {
             why_stand[1] += 1;
         } else if !link_ok {
             why_stand[2] += 1;
@@ -395,6 +399,17 @@ fn realtime(
                         ..NavCmd::default()
                     };
                 }
+            } else if g.kind == GOAL_NONE {
+                // The decider has nothing to go to (no frontier yet): turn in place and look, as
+                // the lockstep policy does, instead of standing before an unchanging map.
+                looked_around += 1;
+                cmd = NavCmd {
+                    kind: CMD_VELOCITY,
+                    gait: GAIT_TROT,
+                    yaw_rate: LOOK_AROUND_YAW_RATE.min(trot.yaw_rate_max),
+                    episode: m.header.episode,
+                    ..NavCmd::default()
+                };
             }
         }
         seq += 1;
@@ -439,6 +454,6 @@ fn realtime(
             tracing::info!(ticks = seq, deadline_misses = misses, latency = ?hist.summary(), "planner");
         }
     }
-    tracing::info!(ticks = seq, deadline_misses = misses, map_wakeups, stand_no_map = why_stand[0], stand_no_goal = why_stand[1], stand_no_link = why_stand[2], latency = ?hist.summary(), profile = %prof.log_line(), "planner stopping");
+    tracing::info!(ticks = seq, deadline_misses = misses, map_wakeups, stand_no_map = why_stand[0], stand_no_goal = why_stand[1], stand_no_link = why_stand[2], looked_around, latency = ?hist.summary(), profile = %prof.log_line(), "planner stopping");
     Ok(())
 }

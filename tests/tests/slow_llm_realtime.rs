@@ -123,8 +123,10 @@ fn ten_second_llm_answers_hold_back_neither_decisions_nor_the_planner() {
         "the decider never asked the LLM; log:\n{}",
         slow.decider_log
     );
-    // At 20 Hz for 18 s the loop ticks about 360 times; a stalled loop would fall far short.
-    let expected = (secs as f64 * 20.0 * 0.8) as u64;
+    // At the fixed rate alone (50 Hz) the loop ticks about 900 times in 18 s, more with map
+    // wake-ups; a stalled loop would fall far short.
+    let rate = Config::default().planner.rate_hz as f64;
+    let expected = (secs as f64 * rate * 0.8) as u64;
     assert!(
         slow.ticks >= expected,
         "planner ticked {} times (>= {expected} expected):\n{}",

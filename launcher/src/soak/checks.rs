@@ -203,8 +203,9 @@ impl Observer {
         let streamed = seen.iter().filter(|s| s.t_ns >= kill_ns).count();
         Check::new(
             at,
-            "planner lost: the driver commands standing within 100 ms and keeps streaming",
-            ms.is_some_and(|m| m <= 100.0) && moved_after == 0 && streamed >= 100,
+            "planner lost while the dog moved: the driver commands standing within 100 ms and keeps streaming",
+            // Only a dog that was moving shows that the loss stopped it.
+            was_moving && ms.is_some_and(|m| m <= 100.0) && moved_after == 0 && streamed >= 100,
             format!(
                 "{} (moving before the kill: {was_moving}); {streamed} datagrams in the 400 ms after; {moved_after} moving after the stand",
                 ms.map_or("no stand command".to_string(), |m| format!("standing {m:.1} ms after the kill"))

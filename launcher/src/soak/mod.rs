@@ -95,8 +95,10 @@ fn soak_config(o: &Options, proxy: SocketAddr, emulator: SocketAddr) -> Result<C
     c.driver.bind_addr = "127.0.0.1".into();
     c.driver.local_port = 0;
     c.mapper.persist_dir = o.out.join("mapper-state").display().to_string();
-    // The deadman bound is the command's validity plus one driver tick: keep it under 100 ms.
-    c.planner.cmd_valid_ms = c.planner.cmd_valid_ms.min(90);
+    // The driver is at zero velocity by valid-until + its 50 ms deadman stop: with commands
+    // valid for at most 40 ms the dog stands within 100 ms of losing the planner.
+    c.planner.rate_hz = c.planner.rate_hz.max(50.0);
+    c.planner.cmd_valid_ms = c.planner.cmd_valid_ms.min(40);
     c.launcher.max_restarts = c.launcher.max_restarts.max(20);
     Ok(c)
 }

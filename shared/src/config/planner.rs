@@ -30,9 +30,9 @@ pub struct PlannerConfig {
 impl Default for PlannerConfig {
     fn default() -> Self {
         Self {
-            rate_hz: 20.0,
+            rate_hz: 50.0,
             wake_on_map: true,
-            cmd_valid_ms: 150,
+            cmd_valid_ms: 40,
             stale_ms: 1000,
             robot_radius_m: 0.18,
             clearance_m: 0.05,
@@ -49,6 +49,12 @@ impl PlannerConfig {
         p.range("planner.rate_hz", self.rate_hz as f64, 1.0, 500.0);
         if !(20..=1000).contains(&self.cmd_valid_ms) {
             p.add("planner.cmd_valid_ms", "must be 20..=1000");
+        } else if self.rate_hz > 0.0 && (self.cmd_valid_ms as f32) < 1500.0 / self.rate_hz {
+            // Shorter than 1.5 periods, the driver's deadman would fire between two commands.
+            p.add(
+                "planner.cmd_valid_ms",
+                "must be at least 1.5 periods of planner.rate_hz",
+            );
         }
         if self.stale_ms < 50 {
             p.add("planner.stale_ms", "must be >= 50");
