@@ -189,7 +189,10 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
                 },
             };
             let t0 = now_ns();
-            if let Err(e) = mapper.update(&f, &CameraPose::from(h.pose)) {
+            let span = tracing::debug_span!("map_update", frame = h.seq).entered();
+            let updated = mapper.update(&f, &CameraPose::from(h.pose));
+            drop(span);
+            if let Err(e) = updated {
                 bad_frames += 1;
                 tracing::warn!(seq = h.seq, error = %e, bad_frames, "frame not mapped");
                 continue;

@@ -91,6 +91,7 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
         }
         let mut produced = Ok(Poll::NotYet);
         let (mut seq, mut stamp) = (0, 0);
+        let span = tracing::debug_span!("frame_publish").entered();
         let sent = frames.publish_in_place(|frame| {
             produced = source.next_frame(now, frame);
             seq = frame.header.seq;
@@ -110,6 +111,7 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
                 }
             }
         });
+        drop(span);
         match produced {
             Err(e) => return Err(format!("frame source {}: {e}", source.name())),
             Ok(Poll::EndOfStream) => {

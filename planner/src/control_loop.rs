@@ -321,6 +321,7 @@ fn realtime(
             }
         }
         let t0 = now_ns();
+        let _tick = tracing::debug_span!("planner_tick").entered();
         let early = t0 < next;
         if early {
             map_wakeups += 1;

@@ -216,6 +216,7 @@ impl Navigator {
             ..SolveOptions::default()
         };
         let fmm_start = std::time::Instant::now();
+        let _span = tracing::debug_span!("fmm", rows = map.rows, cols = map.cols).entered();
         let ok = self
             .fmm
             .solve(

@@ -429,6 +429,7 @@ impl Policy {
         let w = &inp.map;
         let agent = w.cell(inp.agent)?;
         let started = std::time::Instant::now();
+        let span = tracing::debug_span!("frontier_candidates", step = inp.step).entered();
         let res = frontier_candidates(
             w.plane(0),
             w.plane(1),
@@ -438,6 +439,7 @@ impl Policy {
             &self.cfg.frontier,
             &mut self.scratch,
         );
+        drop(span);
         self.frontier_ns = Some(started.elapsed().as_nanos() as u64);
         let res = match res {
             Ok(r) => r,

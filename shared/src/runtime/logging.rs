@@ -2,6 +2,7 @@
 //! Under systemd (`JOURNAL_STREAM` set) stderr goes to the journal, so timestamps and colours,
 //! which journald adds itself, are left out.
 
+use tracing_subscriber::fmt::format::FmtSpan;
 use tracing_subscriber::EnvFilter;
 
 pub fn init_tracing(process: &str, default_level: &str) {
@@ -13,7 +14,15 @@ pub fn init_tracing(process: &str, default_level: &str) {
         .with_env_filter(filter)
         .with_writer(std::io::stderr)
         .with_target(false)
-        .with_ansi(false);
+        .with_ansi(false)
+        // MFNP_TRACE_SPANS=1: one line per closed span with its busy time (map_update, fmm,
+        // frontier_candidates, planner_tick, frame_publish at debug level). The histograms of
+        // `runtime::profile` are the measurement; these are for reading one run's log.
+        .with_span_events(if std::env::var_os("MFNP_TRACE_SPANS").is_some() {
+            FmtSpan::CLOSE
+        } else {
+            FmtSpan::NONE
+        });
     let result = if under_journal {
         builder.without_time().try_init()
     } else {
