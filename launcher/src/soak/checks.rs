@@ -33,6 +33,8 @@ pub struct Observer {
     marker: String,
     proxy: Option<Proxy>,
     restarts_seen: BTreeMap<String, u32>,
+    /// No killed process is restarted sooner than this (the supervisor's first back-off).
+    restart_backoff_ns: u64,
 }
 
 fn secs(t0: Instant) -> f64 {
@@ -54,6 +56,7 @@ impl Observer {
             marker,
             proxy: Some(proxy),
             restarts_seen: BTreeMap::new(),
+            restart_backoff_ns: cfg.launcher.restart_backoff_ms * 1_000_000,
         })
     }
 
@@ -196,8 +199,14 @@ impl Observer {
             .iter()
             .find(|s| s.t_ns >= kill_ns && s.valid && !s.moving)
             .map(|s| s.t_ns);
+        // Until the supervisor can have restarted the planner, nothing may move the dog again.
+        let quiet_until = kill_ns + self.restart_backoff_ns;
         let moved_after = first_still
-            .map(|t| seen.iter().filter(|s| s.t_ns > t && s.moving).count())
+            .map(|t| {
+                seen.iter()
+                    .filter(|s| s.t_ns > t && s.t_ns < quiet_until && s.moving)
+                    .count()
+            })
             .unwrap_or(0);
         let ms = first_still.map(|t| (t - kill_ns) as f64 / 1e6);
         let streamed = seen.iter().filter(|s| s.t_ns >= kill_ns).count();
@@ -207,7 +216,7 @@ impl Observer {
             // Only a dog that was moving shows that the loss stopped it.
             was_moving && ms.is_some_and(|m| m <= 100.0) && moved_after == 0 && streamed >= 100,
             format!(
-                "{} (moving before the kill: {was_moving}); {streamed} datagrams in the 400 ms after; {moved_after} moving after the stand",
+                "{} (moving before the kill: {was_moving}); {streamed} datagrams in the 400 ms after; {moved_after} moving between the stand and the earliest restart",
                 ms.map_or("no stand command".to_string(), |m| format!("standing {m:.1} ms after the kill"))
             ),
         )
