@@ -12,7 +12,7 @@ use mfnp_shared::services;
 use mfnp_sim::go1_emulator::Faults;
 
 use super::probe::{self, Usage};
-use super::proxy::{Proxy, WireStats};
+use super::proxy::{Proxy, WireTotals};
 use super::report::Check;
 
 /// Output counters, advanced by [`Observer::poll`].
@@ -32,7 +32,6 @@ pub struct Observer {
     flow: Flow,
     marker: String,
     proxy: Option<Proxy>,
-    restarts_seen: BTreeMap<String, u32>,
     /// No killed process is restarted sooner than this (the supervisor's first back-off).
     restart_backoff_ns: u64,
 }
@@ -55,7 +54,6 @@ impl Observer {
             flow: Flow::default(),
             marker,
             proxy: Some(proxy),
-            restarts_seen: BTreeMap::new(),
             restart_backoff_ns: cfg.launcher.restart_backoff_ms * 1_000_000,
         })
     }
@@ -102,15 +100,11 @@ impl Observer {
     }
 
     fn driver_sent(&self) -> u64 {
-        self.proxy()
-            .stats
-            .lock()
-            .map(|s| s.from_driver)
-            .unwrap_or(0)
+        self.proxy().totals().from_driver
     }
 
     fn robot_sent(&self) -> u64 {
-        self.proxy().stats.lock().map(|s| s.from_robot).unwrap_or(0)
+        self.proxy().totals().from_robot
     }
 
     pub fn all_running(&mut self, t0: Instant) -> Check {
@@ -172,8 +166,7 @@ impl Observer {
             };
             new_pid && flowing
         });
-        let took = kill_ns.elapsed_s();
-        *self.restarts_seen.entry(name.to_string()).or_default() += 1;
+        let took = secs_since(kill_ns);
         checks.push(Check::new(
             at,
             &format!("SIGKILL {name}: restarted by the supervisor, output flowing again"),
@@ -365,7 +358,6 @@ impl Observer {
     pub fn resources_steady(
         &mut self,
         before: &BTreeMap<String, Usage>,
-        _tail_start_ns: u64,
         t0: Instant,
     ) -> Vec<Check> {
         let after = self.usage();
@@ -408,32 +400,14 @@ impl Observer {
         out
     }
 
-    pub fn finish(&mut self) -> WireStats {
+    pub fn finish(&mut self) -> WireTotals {
         let p = self.proxy.take().expect("finish once");
-        let stats = p
-            .stats
-            .lock()
-            .map(|s| WireStats {
-                from_driver: s.from_driver,
-                undecodable_from_driver: s.undecodable_from_driver,
-                from_robot: s.from_robot,
-                max_gap_ns: s.max_gap_ns,
-                max_gap_at_ns: s.max_gap_at_ns,
-                gaps_over_20ms: s.gaps_over_20ms,
-                recent: Default::default(),
-            })
-            .unwrap_or_default();
+        let totals = p.totals();
         p.stop();
-        stats
+        totals
     }
 }
 
-trait ElapsedS {
-    fn elapsed_s(self) -> f64;
-}
-
-impl ElapsedS for u64 {
-    fn elapsed_s(self) -> f64 {
-        now_ns().saturating_sub(self) as f64 / 1e9
-    }
+fn secs_since(t_ns: u64) -> f64 {
+    now_ns().saturating_sub(t_ns) as f64 / 1e9
 }

@@ -19,7 +19,7 @@ use std::time::{Duration, Instant};
 
 use mfnp_decider::llm::stand_in::{FakeServer, Script};
 use mfnp_shared::config::{Config, FrameSourceKind, RunMode};
-use mfnp_shared::runtime::{init_tracing, now_ns, Shutdown};
+use mfnp_shared::runtime::{init_tracing, Shutdown};
 use mfnp_sim::go1_emulator::Faults;
 
 use crate::supervisor;
@@ -136,7 +136,7 @@ pub fn soak_command(args: &[String]) -> Result<(), String> {
     shutdown.request();
     let graph_result = graph.join();
     let stats = obs.finish();
-    report.wire(&stats);
+    report.wire(stats);
     let text = report.render();
     let path = o.out.join("report.md");
     std::fs::write(&path, &text).map_err(|e| format!("{}: {e}", path.display()))?;
@@ -215,9 +215,8 @@ fn run_schedule(
     report.add_all(obs.pause("perception", Duration::from_millis(1500), slot, t0));
     report.add_all(obs.kill_and_recover("perception", slot, t0));
     let before = obs.usage();
-    let tail_start = now_ns();
     obs.observe_for(tail, shutdown);
-    report.add_all(obs.resources_steady(&before, tail_start, t0));
+    report.add_all(obs.resources_steady(&before, t0));
     report.add(obs.all_running(t0));
     Ok(())
 }

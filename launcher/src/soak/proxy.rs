@@ -25,15 +25,20 @@ pub struct Seen {
     pub valid: bool,
 }
 
-#[derive(Default)]
-pub struct WireStats {
+/// What crossed the wire, counted since the start.
+#[derive(Debug, Default, Clone, Copy)]
+pub struct WireTotals {
     pub from_driver: u64,
     pub undecodable_from_driver: u64,
     pub from_robot: u64,
-    /// Largest gap between two driver datagrams, and when it ended.
+    /// Largest gap between two driver datagrams.
     pub max_gap_ns: u64,
-    pub max_gap_at_ns: u64,
     pub gaps_over_20ms: u64,
+}
+
+#[derive(Default)]
+pub struct WireStats {
+    pub totals: WireTotals,
     pub recent: VecDeque<Seen>,
 }
 
@@ -116,6 +121,10 @@ impl Proxy {
         }
     }
 
+    pub fn totals(&self) -> WireTotals {
+        self.stats.lock().map(|s| s.totals).unwrap_or_default()
+    }
+
     /// The driver's datagrams seen since `t_ns`.
     pub fn since(&self, t_ns: u64) -> Vec<Seen> {
         self.stats
@@ -169,20 +178,17 @@ fn driver_to_robot(
             c.velocity[0].abs() > 1e-3 || c.velocity[1].abs() > 1e-3 || c.yaw_speed.abs() > 1e-3
         });
         if let Ok(mut s) = stats.lock() {
-            s.from_driver += 1;
+            s.totals.from_driver += 1;
             if decoded.is_none() {
-                s.undecodable_from_driver += 1;
+                s.totals.undecodable_from_driver += 1;
             }
             let ignored = t < ignore_until.load(Ordering::Relaxed);
             if last > 0 && !ignored {
                 let gap = t - last;
                 if gap > 20_000_000 {
-                    s.gaps_over_20ms += 1;
+                    s.totals.gaps_over_20ms += 1;
                 }
-                if gap > s.max_gap_ns {
-                    s.max_gap_ns = gap;
-                    s.max_gap_at_ns = t;
-                }
+                s.totals.max_gap_ns = s.totals.max_gap_ns.max(gap);
             }
             if s.recent.len() == RECENT {
                 s.recent.pop_front();
@@ -214,7 +220,7 @@ fn robot_to_driver(
             continue;
         };
         if let Ok(mut s) = stats.lock() {
-            s.from_robot += 1;
+            s.totals.from_robot += 1;
         }
         let Some(dst) = driver_addr.lock().ok().and_then(|d| *d) else {
             continue;

@@ -4,7 +4,7 @@ use std::fmt::Write;
 use std::net::SocketAddr;
 use std::time::Duration;
 
-use super::proxy::WireStats;
+use super::proxy::WireTotals;
 
 /// The driver may pause this long at most between two datagrams (it sends every 2 ms).
 pub const MAX_DRIVER_GAP_MS: f64 = 50.0;
@@ -32,7 +32,7 @@ pub struct Report {
     robot: Option<SocketAddr>,
     llm_stand_in: bool,
     checks: Vec<Check>,
-    wire: Option<WireStats>,
+    wire: Option<WireTotals>,
 }
 
 impl Report {
@@ -59,7 +59,7 @@ impl Report {
     }
 
     /// The wire totals, and the check that the driver never stopped sending.
-    pub fn wire(&mut self, w: &WireStats) {
+    pub fn wire(&mut self, w: WireTotals) {
         let gap_ms = w.max_gap_ns as f64 / 1e6;
         let at = self.checks.last().map_or(0.0, |c| c.at_s);
         self.add(Check::new(
@@ -71,15 +71,7 @@ impl Report {
                 w.gaps_over_20ms, w.from_driver
             ),
         ));
-        self.wire = Some(WireStats {
-            from_driver: w.from_driver,
-            undecodable_from_driver: w.undecodable_from_driver,
-            from_robot: w.from_robot,
-            max_gap_ns: w.max_gap_ns,
-            max_gap_at_ns: w.max_gap_at_ns,
-            gaps_over_20ms: w.gaps_over_20ms,
-            recent: Default::default(),
-        });
+        self.wire = Some(w);
     }
 
     pub fn failed(&self) -> usize {
