@@ -247,27 +247,77 @@ pub fn decode(bytes: &[u8], n: usize, channels: usize, window: usize) -> Result<
 /// Writes the snapshot atomically (temporary file, fsync, rename), so a crash mid-write leaves
 /// the previous snapshot intact.
 pub fn save(dir: &Path, mapper: &Mapper, episode: u32) -> std::io::Result<usize> {
+    write_atomically(dir, &encode(mapper, episode))
+}
+
+fn write_atomically(dir: &Path, bytes: &[u8]) -> std::io::Result<usize> {
     std::fs::create_dir_all(dir)?;
-    let bytes = encode(mapper, episode);
     let path = snapshot_path(dir);
     let tmp = path.with_extension("tmp");
     let mut f = std::fs::File::create(&tmp)?;
-    f.write_all(&bytes)?;
+    f.write_all(bytes)?;
     f.sync_data()?;
     std::fs::rename(&tmp, &path)?;
     Ok(bytes.len())
 }
 
+/// Writes snapshots on a thread of its own: the file write and the fsync stay off the map
+/// update loop, which only encodes (a scan of the floors).
+struct SnapshotWriter {
+    tx: Option<std::sync::mpsc::SyncSender<Vec<u8>>>,
+    thread: Option<std::thread::JoinHandle<u64>>,
+}
+
+impl SnapshotWriter {
+    fn spawn(dir: PathBuf) -> Self {
+        let (tx, rx) = std::sync::mpsc::sync_channel::<Vec<u8>>(1);
+        let thread = std::thread::Builder::new()
+            .name("floor-snapshot".into())
+            .spawn(move || {
+                let mut errors = 0u64;
+                for bytes in rx {
+                    if let Err(e) = write_atomically(&dir, &bytes) {
+                        errors += 1;
+                        tracing::warn!(dir = %dir.display(), error = %e, errors, "floor snapshot not written");
+                    }
+                }
+                errors
+            })
+            .ok();
+        Self {
+            tx: thread.is_some().then_some(tx),
+            thread,
+        }
+    }
+
+    /// Hands the bytes over; false when the previous snapshot is still being written.
+    fn offer(&self, bytes: Vec<u8>) -> bool {
+        self.tx
+            .as_ref()
+            .is_some_and(|tx| tx.try_send(bytes).is_ok())
+    }
+
+    /// Waits for the last write; the number of failed writes.
+    fn finish(&mut self, last: Option<Vec<u8>>) -> u64 {
+        if let (Some(tx), Some(bytes)) = (&self.tx, last) {
+            let _ = tx.send(bytes);
+        }
+        self.tx = None;
+        self.thread.take().and_then(|t| t.join().ok()).unwrap_or(1)
+    }
+}
+
 /// The mapper process's use of snapshots: restore once for the episode it was taken in, save
 /// at most every `every_ns` while the map changes, and at exit.
 pub struct Persistence {
-    dir: Option<PathBuf>,
+    writer: Option<SnapshotWriter>,
     every_ns: u64,
     last_save_ns: u64,
     dirty: bool,
     pending: Option<Restored>,
+    /// Snapshots handed to the writer, and those skipped because it was still busy.
     pub saves: u64,
-    pub save_errors: u64,
+    pub busy_skips: u64,
 }
 
 impl Persistence {
@@ -288,13 +338,13 @@ impl Persistence {
             }
         });
         Self {
-            dir,
+            writer: dir.map(SnapshotWriter::spawn),
             every_ns: every_ms * 1_000_000,
             last_save_ns: 0,
             dirty: false,
             pending,
             saves: 0,
-            save_errors: 0,
+            busy_skips: 0,
         }
     }
 
@@ -321,24 +371,27 @@ impl Persistence {
 
     pub fn after_update(&mut self, now_ns: u64, mapper: &Mapper, episode: u32) {
         self.dirty = true;
-        if now_ns.saturating_sub(self.last_save_ns) >= self.every_ns {
-            self.save(now_ns, mapper, episode);
-        }
-    }
-
-    pub fn save(&mut self, now_ns: u64, mapper: &Mapper, episode: u32) {
-        let Some(dir) = &self.dir else { return };
-        if !self.dirty {
+        let Some(w) = &self.writer else { return };
+        if now_ns.saturating_sub(self.last_save_ns) < self.every_ns {
             return;
         }
         self.last_save_ns = now_ns;
-        self.dirty = false;
-        match save(dir, mapper, episode) {
-            Ok(_) => self.saves += 1,
-            Err(e) => {
-                self.save_errors += 1;
-                tracing::warn!(dir = %dir.display(), error = %e, errors = self.save_errors, "floor snapshot not written");
-            }
+        if w.offer(encode(mapper, episode)) {
+            self.saves += 1;
+            self.dirty = false;
+        } else {
+            self.busy_skips += 1;
         }
+    }
+
+    /// The final snapshot, written before returning; the number of writes that failed.
+    pub fn finish(&mut self, mapper: &Mapper, episode: u32) -> u64 {
+        let Some(w) = self.writer.as_mut() else {
+            return 0;
+        };
+        let last = self.dirty.then(|| encode(mapper, episode));
+        self.saves += u64::from(last.is_some());
+        self.dirty = false;
+        w.finish(last)
     }
 }

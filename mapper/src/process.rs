@@ -240,8 +240,8 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
             ready = true;
         }
     }
-    persist.save(now_ns(), &mapper, episode);
-    tracing::info!(maps = maps.sent, bad_frames, snapshots = persist.saves, update = ?slow.summary(), profile = %prof.log_line(), "mapper stopping");
+    let snapshot_errors = persist.finish(&mapper, episode);
+    tracing::info!(maps = maps.sent, bad_frames, snapshots = persist.saves, snapshot_errors, snapshot_busy = persist.busy_skips, update = ?slow.summary(), profile = %prof.log_line(), "mapper stopping");
     Ok(())
 }
 

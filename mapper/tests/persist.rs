@@ -128,3 +128,25 @@ fn the_process_side_restores_only_its_own_episode_and_sets_aside_garbage() {
     assert!(persist::snapshot_path(&dir).with_extension("bad").exists());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn the_writer_thread_leaves_a_snapshot_that_restores() {
+    let dir = std::env::temp_dir().join(format!("mfnp-persist-w-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let m = mapped();
+    let (n, ch, w) = geometry(&m);
+    let mut p = Persistence::open(dir.to_str().unwrap(), 1000, n, ch, w);
+    p.after_update(5_000_000_000, &m, 9);
+    assert_eq!(p.finish(&m, 9), 0, "no failed writes");
+    assert_eq!(p.saves, 1, "nothing changed after the first snapshot");
+    let r = persist::decode(
+        &std::fs::read(persist::snapshot_path(&dir)).unwrap(),
+        n,
+        ch,
+        w,
+    )
+    .unwrap();
+    assert_eq!(r.episode, 9);
+    assert!(r.floors[0].data() == m.floors()[0].data());
+    let _ = std::fs::remove_dir_all(&dir);
+}
