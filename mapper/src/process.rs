@@ -206,6 +206,8 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
         let now = now_ns();
         seq += 1;
         let mut copy_err = None;
+        // The summary goes first: the decider wakes on the map and needs both with one seq.
+        summaries.publish(summary_msg(&mapper, &frame, seq, now));
         maps.publish_in_place(
             |m| match mapper.copy_window(&mut m.cells[..mapper.window_len()]) {
                 Ok(w) => {
@@ -222,7 +224,6 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
         if let Some(e) = copy_err {
             tracing::warn!(error = %e, "window not published");
         }
-        summaries.publish(summary_msg(&mapper, &frame, seq, now));
         if let Some(out) = full
             .as_mut()
             .filter(|_| seq % cfg.mapper.full_map_every as u64 == 0)

@@ -135,6 +135,24 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
                             "no answer; resending the frame (a process may have restarted)"
                         );
                     }
+                    // The state goes first: the decider reads on_stairs when the frame's map
+                    // arrives, and must not see the previous step's (a race under load).
+                    let a = ctx.agent;
+                    ports.states.publish(RobotState {
+                        seq,
+                        stamp_ns: now_ns(),
+                        pose: Pose3 {
+                            x: a.x,
+                            y: a.y,
+                            z: a.z,
+                            roll: 0.0,
+                            pitch: a.pitch,
+                            yaw: a.yaw,
+                        },
+                        link: LINK_OK,
+                        on_stairs: u8::from(ctx.world.nav.on_stairs(a)),
+                        ..RobotState::default()
+                    });
                     let ok = ports.frames.publish_in_place(|f| {
                         let done = camera
                             .capture(&ctx.world.scene, &pose, seq, now_ns(), step, flags, f)
@@ -156,22 +174,6 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
                         aborted = true;
                         return Action::Stop;
                     }
-                    let a = ctx.agent;
-                    ports.states.publish(RobotState {
-                        seq,
-                        stamp_ns: now_ns(),
-                        pose: Pose3 {
-                            x: a.x,
-                            y: a.y,
-                            z: a.z,
-                            roll: 0.0,
-                            pitch: a.pitch,
-                            yaw: a.yaw,
-                        },
-                        link: LINK_OK,
-                        on_stairs: u8::from(ctx.world.nav.on_stairs(a)),
-                        ..RobotState::default()
-                    });
                     sent_at = now_ns();
                 }
                 while let Some(cmd) = ports.cmds.next() {

@@ -2,6 +2,7 @@
 //! reasons on `policy/events`. In lockstep the goal answers that very frame; in real time the
 //! planner uses whatever goal is newest.
 
+mod frontier_dump;
 mod llm_glue;
 pub mod map_features;
 pub mod policy;

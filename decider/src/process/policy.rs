@@ -364,6 +364,10 @@ impl Policy {
                 p_llm,
                 p_source,
             });
+            if step.is_multiple_of(10) {
+                let t = &decision.terms;
+                tracing::debug!(step, gate = ?decision.gate, n = t.n, f_t = t.f_t, objects = t.objects_seen, e_t = t.e_t, p = t.p_llm, "stair check");
+            }
             if decision.change_floor {
                 let t = &decision.terms;
                 let c = t.contributions;
@@ -458,6 +462,7 @@ impl Policy {
             dropped_unreachable = res.dropped_unreachable,
             "frontiers"
         );
+        super::frontier_dump::write(inp, agent, &self.scratch.frontier, &res);
         let cands: Vec<Candidate> = res
             .candidates
             .iter()

@@ -54,6 +54,50 @@ struct Seg {
     face: u8,
 }
 
+/// `x.round().max(0.0) as usize` without the libm call (baseline x86-64 has no round
+/// instruction; the call cost 7 % of the render). Exact: `x - trunc(x)` has no rounding error.
+#[inline(always)]
+fn round_index(x: f32) -> usize {
+    if x.is_nan() || x < 0.5 {
+        return 0;
+    }
+    let i = x as usize;
+    i + usize::from(x - i as f32 >= 0.5)
+}
+
+/// `x.floor() as i32` without the libm call, exact for |x| < 2^31.
+#[inline(always)]
+fn floor_i32(x: f32) -> i32 {
+    let t = x as i32;
+    t - i32::from((t as f32) > x)
+}
+
+/// `segs.partition_point(|s| s.m1 <= m)`, started from the column's previous answer when it
+/// was on the same plane: the walk back gives the same index whenever the predicate is
+/// monotone, and anything unexpected falls back to the binary search.
+#[inline(always)]
+fn seg_index(
+    segs: &[Seg],
+    m: f32,
+    last_plane: &mut u32,
+    last_seg: &mut u32,
+    plane: usize,
+) -> usize {
+    let mut i = *last_seg as usize;
+    let warm =
+        *last_plane == plane as u32 && i <= segs.len() && (i == segs.len() || segs[i].m1 > m);
+    if warm {
+        while i > 0 && segs[i - 1].m1 > m {
+            i -= 1;
+        }
+    } else {
+        i = segs.partition_point(|s| s.m1 <= m);
+    }
+    *last_plane = plane as u32;
+    *last_seg = i as u32;
+    i
+}
+
 /// Reusable renderer: owns scratch buffers sized for its intrinsics.
 pub struct Renderer {
     intr: Intrinsics,
@@ -65,6 +109,11 @@ pub struct Renderer {
     row_d: Vec<f32>,
     row_m: Vec<f32>,
     col_x: Vec<f32>,
+    /// Per column: the plane and segment index the previous row's pixel landed on. Rows go
+    /// down the image, so the ray slope only falls and the index only moves back, by a cell
+    /// or two: walking from it replaces most binary searches (half the render's time).
+    last_plane: Vec<u32>,
+    last_seg: Vec<u32>,
 }
 
 impl Renderer {
@@ -94,6 +143,8 @@ impl Renderer {
             row_d: vec![0.0; h],
             row_m: vec![0.0; h],
             col_x,
+            last_plane: vec![u32::MAX; w],
+            last_seg: vec![0; w],
         })
     }
 
@@ -178,6 +229,7 @@ impl Renderer {
             self.plane_start.push(self.segs.len() as u32);
         }
         let (dmin, dmaxc) = (self.intr.min_depth_m, self.intr.max_depth_m);
+        self.last_plane.fill(u32::MAX);
         for v in 0..h {
             let d = self.row_d[v];
             let m = self.row_m[v];
@@ -185,10 +237,10 @@ impl Renderer {
             for u in 0..w {
                 let xc = self.col_x[u];
                 let hit = if d >= D_MIN {
-                    let j = (((xc / d - kmin) / dk).round().max(0.0) as usize).min(nplanes - 1);
+                    let j = round_index((xc / d - kmin) / dk).min(nplanes - 1);
                     let segs =
                         &self.segs[self.plane_start[j] as usize..self.plane_start[j + 1] as usize];
-                    let i = segs.partition_point(|s| s.m1 <= m);
+                    let i = seg_index(segs, m, &mut self.last_plane[u], &mut self.last_seg[u], j);
                     segs.get(i).filter(|s| s.m0 <= m).map(|s| {
                         let lambda = if s.face < 2 { s.val } else { s.val / m };
                         (lambda / d, s.mat, s.face)
@@ -219,7 +271,7 @@ impl Renderer {
                             // A 0.5 m checker gives the floor some texture.
                             let wx = pose.x + z * (d * fwd[0] + xc * right[0]);
                             let wy = pose.y + z * (d * fwd[1] + xc * right[1]);
-                            if ((wx * 2.0).floor() as i32 + (wy * 2.0).floor() as i32) & 1 == 0 {
+                            if (floor_i32(wx * 2.0) + floor_i32(wy * 2.0)) & 1 == 0 {
                                 s *= 0.9;
                             }
                         }
@@ -419,6 +471,27 @@ impl FrameBuf {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn rounding_helpers_match_std() {
+        let xs = [
+            -3.5f32,
+            -0.5,
+            -0.49,
+            0.0,
+            0.49999997,
+            0.5,
+            1.5,
+            2.5,
+            2.4999998,
+            7.75,
+            1e6 + 0.5,
+        ];
+        for x in xs {
+            assert_eq!(super::round_index(x), x.round().max(0.0) as usize, "{x}");
+            assert_eq!(super::floor_i32(x), x.floor() as i32, "{x}");
+        }
+    }
+
     use super::*;
     use crate::world::World;
 
