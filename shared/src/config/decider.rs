@@ -10,7 +10,8 @@ pub struct DeciderConfig {
     /// Turn the stair (floor change) policy off for the single-floor baseline.
     pub stair_policy: bool,
     pub stair: StairPolicyConfig,
-    /// Weight of the frontier size against its distance, S = B - alpha * D.
+    /// Weight of the frontier size against its distance, S = B - alpha * D (cells per metre).
+    /// 5 was best of 0, 2.5, 5, 10 and 20 in the sweep on tuning buildings (docs/evaluation.md).
     pub alpha: f32,
     /// Re-select the exploration goal every N steps.
     pub replan_every: u32,
@@ -29,7 +30,7 @@ impl Default for DeciderConfig {
         Self {
             stair_policy: true,
             stair: StairPolicyConfig::default(),
-            alpha: 10.0,
+            alpha: 5.0,
             replan_every: 10,
             beta: 0.5,
             confirm_threshold: 0.6,

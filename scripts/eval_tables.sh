@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Runs the comparison table's policies on an episode set and prints the table
+# (scripts/eval_table.py). Resumable: `mfnp eval` skips finished episodes.
+#
+#   scripts/eval_tables.sh SET OUT_DIR [--noisy] [POLICY...]
+#
+# Default policies: single-floor, mfnp, and the ablations. No LLM server is configured here, so
+# P_LLM and the frontier ranking come from the embedded co-occurrence prior (`mfnp-no-llm`
+# switches that term off). The binaries are copied first, so a rebuild does not change a run.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+set_name=$1
+out=$2
+shift 2
+noisy=()
+if [ "${1:-}" = --noisy ]; then noisy=(--noisy); shift; fi
+policies=("$@")
+[ ${#policies[@]} -gt 0 ] || policies=(single-floor mfnp mfnp-no-time mfnp-no-objects mfnp-no-explored mfnp-no-llm)
+jobs=${MFNP_EVAL_JOBS:-3}
+mkdir -p "$out/bin"
+for b in mfnp perception mapper decider planner go1-driver; do
+  [ -e "$out/bin/$b" ] || cp "target/release/$b" "$out/bin/$b"
+done
+dirs=()
+for p in "${policies[@]}"; do
+  echo "== $p on $set_name ${noisy[*]}"
+  "$out/bin/mfnp" eval --set "$set_name" --policy "$p" --out "$out/$p" --jobs "$jobs" "${noisy[@]}" \
+    2> "$out/$p.log" | grep -E "episodes in" || { tail -20 "$out/$p.log"; exit 1; }
+  dirs+=("$out/$p")
+done
+python3 scripts/eval_table.py "${dirs[@]}" | tee "$out/table.md"
