@@ -472,6 +472,36 @@ impl FrameBuf {
 #[cfg(test)]
 mod tests {
     #[test]
+    fn warm_segment_lookup_matches_binary_search() {
+        let mut rng = crate::rng::Rng::new(7);
+        for _ in 0..200 {
+            // Disjoint intervals sorted by m0, as `march` leaves them.
+            let mut segs = Vec::new();
+            let mut m = -3.0f32;
+            for _ in 0..(rng.range_i32(0, 12) as usize) {
+                let m0 = m + rng.f32();
+                let m1 = m0 + 0.01 + rng.f32();
+                segs.push(super::Seg {
+                    m0,
+                    m1,
+                    val: 0.0,
+                    mat: 0,
+                    face: 0,
+                });
+                m = m1;
+            }
+            let (mut lp, mut ls) = (u32::MAX, 0u32);
+            let mut m = 4.0f32;
+            for _ in 0..60 {
+                m -= rng.f32() * 0.3;
+                let plane = rng.range_i32(0, 3) as usize; // plane changes force the cold path
+                let want = segs.partition_point(|s| s.m1 <= m);
+                assert_eq!(super::seg_index(&segs, m, &mut lp, &mut ls, plane), want);
+            }
+        }
+    }
+
+    #[test]
     fn rounding_helpers_match_std() {
         let xs = [
             -3.5f32,
