@@ -144,26 +144,48 @@ impl CollisionHandler {
     /// Mark a length x width block ahead of `pose` along its heading.
     fn mark(&self, pose: Pose2, map: &mut [u8], rows: usize, cols: usize) -> usize {
         let p = self.params;
-        let (s, c) = pose.heading.sin_cos();
-        let mut marked = 0;
-        let half = (self.width as f32 - 1.0) / 2.0;
-        for i in 0..p.length_cells {
-            for j in 0..self.width {
-                let a = p.buf_cells + i as f32;
-                let b = j as f32 - half;
-                // Forward a along the heading, b to the left (heading + 90 deg).
-                let x = pose.x + a * c - b * s;
-                let y = pose.y + a * s + b * c;
-                let (r, cc) = (y.floor() as isize, x.floor() as isize);
-                if r >= 0 && cc >= 0 && (r as usize) < rows && (cc as usize) < cols {
-                    let k = r as usize * cols + cc as usize;
-                    if map[k] == 0 {
-                        map[k] = 1;
-                        marked += 1;
-                    }
+        mark_block(
+            pose,
+            p.buf_cells,
+            p.length_cells,
+            self.width,
+            map,
+            rows,
+            cols,
+        )
+    }
+}
+
+/// Set a `length` x `width` block of cells starting `buf` cells ahead of `pose` along its
+/// heading (centred across it); returns how many cells were newly set.
+pub(crate) fn mark_block(
+    pose: Pose2,
+    buf: f32,
+    length: usize,
+    width: usize,
+    map: &mut [u8],
+    rows: usize,
+    cols: usize,
+) -> usize {
+    let (s, c) = pose.heading.sin_cos();
+    let mut marked = 0;
+    let half = (width as f32 - 1.0) / 2.0;
+    for i in 0..length {
+        for j in 0..width {
+            let a = buf + i as f32;
+            let b = j as f32 - half;
+            // Forward a along the heading, b to the left (heading + 90 deg).
+            let x = pose.x + a * c - b * s;
+            let y = pose.y + a * s + b * c;
+            let (r, cc) = (y.floor() as isize, x.floor() as isize);
+            if r >= 0 && cc >= 0 && (r as usize) < rows && (cc as usize) < cols {
+                let k = r as usize * cols + cc as usize;
+                if map[k] == 0 {
+                    map[k] = 1;
+                    marked += 1;
                 }
             }
         }
-        marked
     }
+    marked
 }

@@ -14,7 +14,7 @@ use std::time::Duration;
 use mfnp_shared::config::{Config, RunMode};
 use mfnp_shared::msg::{
     LocalMap, NavCmd, NavGoal, RobotState, CH_OBSTACLE, CMD_DISCRETE, CMD_STAND, CMD_VELOCITY,
-    GAIT_STAIRS, GAIT_TROT, GOAL_NONE, GOAL_STAIRS_TRAVERSE, GOAL_STOP, LINK_OK,
+    GAIT_STAIRS, GAIT_TROT, GOAL_NONE, GOAL_STAIRS_TRAVERSE, GOAL_STOP, LINK_OK, MODE_WALK,
 };
 use mfnp_shared::runtime::{
     create_node, ms_to_ns, now_ns, Inlet, LatencyHistogram, Outlet, Profiler, Shutdown, Systemd,
@@ -258,6 +258,7 @@ fn realtime(
     let mut map: Option<mfnp_shared::runtime::Received<LocalMap>> = None;
     let (mut goal, mut state): (Option<NavGoal>, Option<RobotState>) = (None, None);
     let (mut seq, mut misses, mut next) = (0u64, 0u64, now_ns() + period_ns);
+    let mut last_goal: Option<(u32, u8)> = None;
     let mut hist = LatencyHistogram::default();
     let mut next_log = now_ns() + 10_000_000_000;
     // Ticks that stood still for want of [a fresh map, a goal, the robot link].
@@ -365,7 +366,14 @@ fn realtime(
                 let stairs =
                     g.kind == GOAL_STAIRS_TRAVERSE || state.is_some_and(|s| s.on_stairs != 0);
                 let limits = if stairs { VelocityLimits::STAIRS } else { trot };
+                if last_goal != Some((g.epoch, g.kind)) {
+                    last_goal = Some((g.epoch, g.kind));
+                    nav.new_goal();
+                }
+                let walking = state.is_some_and(|s| s.mode == MODE_WALK);
                 let v = nav.plan_velocity(
+                    t0,
+                    walking,
                     m.header.seq ^ (u64::from(g.epoch) << 40) ^ (u64::from(g.kind) << 56),
                     &view(m, g.kind),
                     &spec,
@@ -455,6 +463,6 @@ fn realtime(
             tracing::info!(ticks = seq, deadline_misses = misses, latency = ?hist.summary(), "planner");
         }
     }
-    tracing::info!(ticks = seq, deadline_misses = misses, map_wakeups, stand_no_map = why_stand[0], stand_no_goal = why_stand[1], stand_no_link = why_stand[2], looked_around, latency = ?hist.summary(), profile = %prof.log_line(), "planner stopping");
+    tracing::info!(ticks = seq, deadline_misses = misses, map_wakeups, stand_no_map = why_stand[0], stand_no_goal = why_stand[1], stand_no_link = why_stand[2], looked_around, stuck = nav.stuck_detections(), latency = ?hist.summary(), profile = %prof.log_line(), "planner stopping");
     Ok(())
 }

@@ -17,6 +17,7 @@ pub mod grid;
 pub mod inflate;
 pub mod local_policy;
 pub mod navigate;
+pub mod stuck;
 
 /// Map cell size in metres.
 pub const CELL_SIZE_M: f32 = 0.05;

@@ -4,13 +4,14 @@
 
 use std::collections::HashMap;
 
-use crate::collision::{CollisionEvent, CollisionHandler, CollisionParams};
+use crate::collision::{mark_block, CollisionEvent, CollisionHandler, CollisionParams};
 use crate::fmm::{FastMarcher, SolveOptions, Sources};
 use crate::inflate::{build_traversible, Inflater, TraversibleParams};
 use crate::local_policy::{
-    velocity_command, Action, Decision, DiscreteParams, DiscretePolicy, Pose2, PursuitParams,
-    VelocityCommand, VelocityLimits,
+    segment_clear, velocity_command, Action, Decision, DiscreteParams, DiscretePolicy, Pose2,
+    PursuitParams, VelocityCommand, VelocityLimits,
 };
+use crate::stuck::{StuckMonitor, StuckParams};
 
 /// The planner's view of one map window (u8 channels, row-major, rows north, columns east).
 #[derive(Debug, Clone, Copy)]
@@ -61,6 +62,7 @@ pub struct NavParams {
     pub discrete: DiscreteParams,
     pub pursuit: PursuitParams,
     pub collision: CollisionParams,
+    pub stuck: StuckParams,
 }
 
 /// Collision marks of one floor: a world-fixed grid with its own origin.
@@ -102,6 +104,7 @@ pub struct Navigator {
     last: Option<(Action, f32, f32, i32)>,
     field_key: Option<u64>,
     replan_times: Option<ReplanTimes>,
+    stuck: StuckMonitor,
 }
 
 impl Navigator {
@@ -121,6 +124,7 @@ impl Navigator {
             last: None,
             field_key: None,
             replan_times: None,
+            stuck: StuckMonitor::new(params.stuck),
         }
     }
 
@@ -136,11 +140,18 @@ impl Navigator {
         self.policy.reset();
         self.last = None;
         self.field_key = None;
+        self.stuck.reset();
     }
 
-    /// New goal: the committed heading no longer applies.
+    /// New goal: the committed heading and any stuck give-up no longer apply.
     pub fn new_goal(&mut self) {
         self.policy.reset();
+        self.stuck.reset();
+    }
+
+    /// Real-time stuck detections so far.
+    pub fn stuck_detections(&self) -> u32 {
+        self.stuck.detections
     }
 
     pub fn total_collisions(&self) -> u32 {
@@ -296,9 +307,14 @@ impl Navigator {
     /// `key` identifies the map and goal the field was built for (e.g. map sequence and goal
     /// epoch): while it is unchanged the distance field is reused and a tick costs only the
     /// pursuit step, so the real-time loop re-solves at the map rate, not at its own rate.
+    /// `now_ns` and `walking` (the robot reports its walking mode) feed the stuck monitor:
+    /// forward commands that do not move the robot for a while mark the cells ahead, re-plan
+    /// and run an escape (see `stuck`).
     #[allow(clippy::too_many_arguments)]
     pub fn plan_velocity(
         &mut self,
+        now_ns: u64,
+        walking: bool,
         key: u64,
         map: &MapView,
         goal: &GoalSpec,
@@ -318,7 +334,32 @@ impl Navigator {
             }
             self.field_key = Some(key);
         }
-        velocity_command(&self.fmm, &self.trav, pose, limits, &self.params.pursuit)
+        let wanted = velocity_command(&self.fmm, &self.trav, pose, limits, &self.params.pursuit);
+        let sp = self.params.stuck;
+        let back = (sp.backup_speed * sp.backup_s + 0.15) / map.resolution_m;
+        let (s, c) = pose.heading.sin_cos();
+        let rear_clear = segment_clear(
+            &self.trav,
+            map.rows,
+            map.cols,
+            pose.x,
+            pose.y,
+            pose.x - back * c,
+            pose.y - back * s,
+        );
+        let out = self.stuck.step(now_ns, x, y, wanted, rear_clear, walking);
+        if out.mark_ahead {
+            let mut grid = std::mem::take(&mut self.mark_scratch);
+            grid.clear();
+            grid.resize(map.rows * map.cols, 0);
+            let marked = mark_block(pose, 4.0, 3, 5, &mut grid, map.rows, map.cols);
+            self.remember_marks(map, &grid);
+            self.mark_scratch = grid;
+            // The next tick re-solves around the marks.
+            self.field_key = None;
+            tracing::warn!(x, y, marked, phase = ?out.phase, "stuck: no progress under forward commands; marked ahead, escaping");
+        }
+        out.cmd
     }
 
     fn remember_marks(&mut self, map: &MapView, grid: &[u8]) {

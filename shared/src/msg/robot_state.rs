@@ -9,6 +9,8 @@ pub const LINK_OK: u8 = 0;
 pub const LINK_LOST: u8 = 1;
 /// The driver has not heard from the robot yet.
 pub const LINK_WAITING: u8 = 2;
+/// Go1 high-level `mode` while walking: the only mode in which velocity commands move the dog.
+pub const MODE_WALK: u8 = 2;
 
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
