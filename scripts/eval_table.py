@@ -1,13 +1,14 @@
 #!/usr/bin/env python3
 """The comparison table in the paper's form from `mfnp eval` output directories.
 
-    python3 scripts/eval_table.py OUT/single-floor OUT/mfnp OUT/mfnp-no-time ...
+    python3 scripts/eval_table.py [--common] OUT/single-floor OUT/mfnp OUT/mfnp-no-time ...
 
 Each directory holds `results.jsonl` (one line per episode). Columns: SR, SPL, DTG over all
 episodes, SR on same-floor and other-floor episodes, and SR on the "stair-triggered" subset: the
 episodes in which the full policy (the directory named `mfnp`, else the first one that changed
 floor at all) climbed or descended at least once. Every policy is scored on that same subset,
-so the column compares like with like.
+so the column compares like with like. With `--common`, every run is cut to the episodes that
+all runs have (for comparing a partial run with whole ones).
 """
 import json
 import os
@@ -29,8 +30,13 @@ def mean(xs):
     return sum(xs) / len(xs) if xs else float("nan")
 
 
-def main(dirs):
+def main(args):
+    common = "--common" in args
+    dirs = [a for a in args if a != "--common"]
     runs = [(os.path.basename(os.path.normpath(d)), load(d)) for d in dirs]
+    if common:
+        keep = set.intersection(*(set(r) for _, r in runs))
+        runs = [(n, {k: e for k, e in r.items() if k in keep}) for n, r in runs]
     ref = next((r for n, r in runs if n == "mfnp"), None)
     if ref is None:
         ref = next((r for _, r in runs if any(e["floor_changes"] > 0 for e in r.values())), {})

@@ -193,6 +193,13 @@ impl DiscretePolicy {
                 }
             }
         }
+        // Nothing on the ring is usable (a pocket of marks and inflation around the agent)
+        // but the goal is reachable: follow the field's steepest descent out instead of
+        // turning on the spot until the goal times out.
+        let best = best.or_else(|| {
+            let (r, c) = descent_path_point(field, trav, (ar, ac), k as usize);
+            ((r, c) != (ar, ac)).then(|| (field.distance(r, c), r, c))
+        });
         let Some((v, r, c)) = best else {
             dec.replan = true;
             return dec;

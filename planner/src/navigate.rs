@@ -65,6 +65,9 @@ pub struct NavParams {
     pub stuck: StuckParams,
 }
 
+/// Collision marks this close to the agent are dropped when they make the goal unreachable.
+const FORGET_MARKS_RADIUS_M: f32 = 0.6;
+
 /// Collision marks of one floor: a world-fixed grid with its own origin.
 struct Marks {
     origin: (f32, f32),
@@ -105,6 +108,7 @@ pub struct Navigator {
     field_key: Option<u64>,
     replan_times: Option<ReplanTimes>,
     stuck: StuckMonitor,
+    forgotten_marks: u64,
 }
 
 impl Navigator {
@@ -125,6 +129,7 @@ impl Navigator {
             field_key: None,
             replan_times: None,
             stuck: StuckMonitor::new(params.stuck),
+            forgotten_marks: 0,
         }
     }
 
@@ -281,18 +286,13 @@ impl Navigator {
                 self.mark_scratch = grid;
             }
         }
-        let decision = if self.prepare(map, goal, pose) {
-            self.policy
-                .act(&self.fmm, &self.trav, pose, goal.stop_at_goal)
-        } else {
-            Decision {
-                action: Action::TurnLeft,
-                stg: None,
-                reached: false,
-                replan: true,
-                distance_cells: f32::INFINITY,
-            }
-        };
+        let mut decision = self.decide_discrete(map, goal, pose);
+        // Repeated collisions can ring the agent with its own marks until the goal is
+        // unreachable, and then it would only ever turn. The marks are guesses about unseen
+        // obstacles, not map evidence: forget the nearby ones and plan again.
+        if !decision.distance_cells.is_finite() && self.forget_marks_near(map, x, y) > 0 {
+            decision = self.decide_discrete(map, goal, pose);
+        }
         let action = self.collision.override_action().unwrap_or(decision.action);
         self.last = Some((action, x, y, map.floor));
         DiscreteOutcome {
@@ -360,6 +360,53 @@ impl Navigator {
             tracing::warn!(x, y, marked, phase = ?out.phase, "stuck: no progress under forward commands; marked ahead, escaping");
         }
         out.cmd
+    }
+
+    fn decide_discrete(&mut self, map: &MapView, goal: &GoalSpec, pose: Pose2) -> Decision {
+        if self.prepare(map, goal, pose) {
+            self.policy
+                .act(&self.fmm, &self.trav, pose, goal.stop_at_goal)
+        } else {
+            Decision {
+                action: Action::TurnLeft,
+                stg: None,
+                reached: false,
+                replan: true,
+                distance_cells: f32::INFINITY,
+            }
+        }
+    }
+
+    /// Drop this floor's collision marks within `FORGET_MARKS_RADIUS_M` of world (x, y);
+    /// returns how many went.
+    fn forget_marks_near(&mut self, map: &MapView, x: f32, y: f32) -> usize {
+        let Some(m) = self.marks.get_mut(&map.floor) else {
+            return 0;
+        };
+        let before = m.cells.len();
+        let r2 = FORGET_MARKS_RADIUS_M * FORGET_MARKS_RADIUS_M;
+        let (origin, res) = (m.origin, m.res);
+        m.cells.retain(|&(ix, iy), _| {
+            let dx = origin.0 + (ix as f32 + 0.5) * res - x;
+            let dy = origin.1 + (iy as f32 + 0.5) * res - y;
+            dx * dx + dy * dy > r2
+        });
+        let forgotten = before - m.cells.len();
+        if forgotten > 0 {
+            self.forgotten_marks += forgotten as u64;
+            tracing::debug!(
+                x,
+                y,
+                forgotten,
+                "goal unreachable inside collision marks; forgot the nearby ones"
+            );
+        }
+        forgotten
+    }
+
+    /// Collision marks dropped so far because they had closed the agent in.
+    pub fn forgotten_marks(&self) -> u64 {
+        self.forgotten_marks
     }
 
     fn remember_marks(&mut self, map: &MapView, grid: &[u8]) {
