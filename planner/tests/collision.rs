@@ -82,3 +82,54 @@ fn escape_then_stuck_after_bounded_retries() {
     assert!(map.iter().any(|&v| v > 0));
     assert!(h.after_forward(p, p, &mut map[..5], N, N).is_err());
 }
+
+/// An agent pinned in open space (an obstacle the map never shows) keeps colliding in every
+/// direction it tries. Its marks must never close it in for good: the goal stays reachable
+/// and the nearby marks are forgotten when they would cut it off.
+#[test]
+fn pinned_agent_is_never_walled_in_by_its_own_marks() {
+    use mfnp_planner::navigate::{GoalSpec, MapView, NavParams, Navigator};
+    let (rows, cols) = (120, 120);
+    let obstacle = vec![0u8; rows * cols];
+    let map = MapView {
+        obstacle: &obstacle,
+        avoid: None,
+        rows,
+        cols,
+        origin_x: 0.0,
+        origin_y: 0.0,
+        resolution_m: 0.05,
+        floor: 0,
+    };
+    let goal = GoalSpec {
+        x: 5.0,
+        y: 3.0,
+        radius_m: 0.3,
+        stop_at_goal: false,
+        block: None,
+    };
+    let mut nav = Navigator::new(NavParams::default());
+    let (x, y) = (2.0, 3.0);
+    let mut yaw = 0.0f32;
+    let mut forwards = 0;
+    for step in 0..400 {
+        let out = nav.plan_discrete(&map, &goal, x, y, yaw);
+        assert!(
+            out.decision.distance_cells.is_finite(),
+            "step {step}: goal cut off by collision marks"
+        );
+        match out.action {
+            Action::TurnLeft => yaw += std::f32::consts::FRAC_PI_6,
+            Action::TurnRight => yaw -= std::f32::consts::FRAC_PI_6,
+            Action::MoveForward => forwards += 1, // the pose does not change: a collision
+            _ => {}
+        }
+    }
+    assert!(
+        nav.total_collisions() > 20,
+        "collisions {}",
+        nav.total_collisions()
+    );
+    assert!(forwards > 20);
+    assert!(nav.forgotten_marks() > 0, "the marks did ring the agent");
+}
