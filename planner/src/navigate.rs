@@ -336,17 +336,13 @@ impl Navigator {
         }
         let wanted = velocity_command(&self.fmm, &self.trav, pose, limits, &self.params.pursuit);
         let sp = self.params.stuck;
-        let back = (sp.backup_speed * sp.backup_s + 0.15) / map.resolution_m;
-        let (s, c) = pose.heading.sin_cos();
-        let rear_clear = segment_clear(
-            &self.trav,
-            map.rows,
-            map.cols,
-            pose.x,
-            pose.y,
-            pose.x - back * c,
-            pose.y - back * s,
-        );
+        let trav = &self.trav;
+        let rear_clear = || {
+            let back = (sp.backup_speed * sp.backup_s + 0.15) / map.resolution_m;
+            let (s, c) = pose.heading.sin_cos();
+            let (bx, by) = (pose.x - back * c, pose.y - back * s);
+            segment_clear(trav, map.rows, map.cols, pose.x, pose.y, bx, by)
+        };
         let out = self.stuck.step(now_ns, x, y, wanted, rear_clear, walking);
         if out.mark_ahead {
             let mut grid = std::mem::take(&mut self.mark_scratch);

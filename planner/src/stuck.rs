@@ -106,7 +106,8 @@ impl StuckMonitor {
     }
 
     /// One tick at `now_ns` with the robot at world (x, y) metres. `wanted` is the pursuit's
-    /// command; `rear_clear` says whether backing off stays in free cells; `walking` whether
+    /// command; `rear_clear` says whether backing off stays in free cells (asked only while
+    /// backing off, so a normal tick pays nothing for it); `walking` whether
     /// the robot reports the walking mode (while it stands up, or is held by the driver, no
     /// displacement is expected, so the history restarts). A non-finite pose is ignored (the
     /// command passes through and the history is kept).
@@ -116,7 +117,7 @@ impl StuckMonitor {
         x: f32,
         y: f32,
         wanted: VelocityCommand,
-        rear_clear: bool,
+        rear_clear: impl FnOnce() -> bool,
         walking: bool,
     ) -> StuckOutput {
         let p = self.params;
@@ -142,7 +143,7 @@ impl StuckMonitor {
                     ..VelocityCommand::default()
                 };
             }
-            Phase::Backing { until_ns } if now_ns < until_ns && rear_clear => {
+            Phase::Backing { until_ns } if now_ns < until_ns && rear_clear() => {
                 out.cmd = VelocityCommand {
                     vx: -p.backup_speed,
                     ..VelocityCommand::default()

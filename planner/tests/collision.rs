@@ -1,5 +1,7 @@
 //! Collision marks, escape manoeuvre, bounded retries and "stuck".
 
+mod common;
+
 use mfnp_planner::collision::{CollisionEvent, CollisionHandler, CollisionParams};
 use mfnp_planner::local_policy::{Action, Pose2};
 
@@ -88,26 +90,11 @@ fn escape_then_stuck_after_bounded_retries() {
 /// and the nearby marks are forgotten when they would cut it off.
 #[test]
 fn pinned_agent_is_never_walled_in_by_its_own_marks() {
-    use mfnp_planner::navigate::{GoalSpec, MapView, NavParams, Navigator};
+    use mfnp_planner::navigate::{NavParams, Navigator};
     let (rows, cols) = (120, 120);
     let obstacle = vec![0u8; rows * cols];
-    let map = MapView {
-        obstacle: &obstacle,
-        avoid: None,
-        rows,
-        cols,
-        origin_x: 0.0,
-        origin_y: 0.0,
-        resolution_m: 0.05,
-        floor: 0,
-    };
-    let goal = GoalSpec {
-        x: 5.0,
-        y: 3.0,
-        radius_m: 0.3,
-        stop_at_goal: false,
-        block: None,
-    };
+    let map = common::open_map(&obstacle, rows, cols);
+    let goal = common::goal_at(5.0, 3.0, 0.3);
     let mut nav = Navigator::new(NavParams::default());
     let (x, y) = (2.0, 3.0);
     let mut yaw = 0.0f32;

@@ -1,8 +1,10 @@
 //! Real-time stuck handling: detection from commands vs displacement, the escape sequence,
 //! bounded retries, and the Navigator marking cells ahead and re-planning around them.
 
+mod common;
+
 use mfnp_planner::local_policy::{VelocityCommand, VelocityLimits};
-use mfnp_planner::navigate::{GoalSpec, MapView, NavParams, Navigator};
+use mfnp_planner::navigate::{NavParams, Navigator};
 use mfnp_planner::stuck::{Phase, StuckMonitor, StuckParams};
 
 const MS: u64 = 1_000_000;
@@ -25,7 +27,7 @@ fn run_pinned(
     (0..ticks)
         .map(|_| {
             *t += 20 * MS;
-            m.step(*t, x, y, forward(), true, true)
+            m.step(*t, x, y, forward(), || true, true)
         })
         .collect()
 }
@@ -37,7 +39,7 @@ fn a_robot_that_moves_is_never_stuck() {
     for i in 0..1000 {
         t += 20 * MS;
         // 0.5 m/s commanded, 0.4 m/s achieved.
-        let out = m.step(t, i as f32 * 0.008, 0.0, forward(), true, true);
+        let out = m.step(t, i as f32 * 0.008, 0.0, forward(), || true, true);
         assert!(!out.mark_ahead);
         assert_eq!(out.cmd, forward());
     }
@@ -54,7 +56,7 @@ fn turning_in_place_is_not_stuck() {
     };
     for _ in 0..500 {
         t += 20 * MS;
-        assert!(!m.step(t, 1.0, 1.0, spin, true, true).mark_ahead);
+        assert!(!m.step(t, 1.0, 1.0, spin, || true, true).mark_ahead);
     }
 }
 
@@ -116,7 +118,7 @@ fn escapes_alternate_sides_and_give_up_after_the_bound() {
     // A new goal lifts the give-up.
     m.reset();
     t += 20 * MS;
-    assert_eq!(m.step(t, 5.0, 5.0, forward(), true, true).cmd, forward());
+    assert_eq!(m.step(t, 5.0, 5.0, forward(), || true, true).cmd, forward());
 }
 
 #[test]
@@ -126,7 +128,7 @@ fn no_backing_into_blocked_cells() {
     let mut backed = false;
     for _ in 0..400 {
         t += 20 * MS;
-        backed |= m.step(t, 1.0, 1.0, forward(), false, true).cmd.vx < 0.0;
+        backed |= m.step(t, 1.0, 1.0, forward(), || false, true).cmd.vx < 0.0;
     }
     assert!(m.detections > 0);
     assert!(!backed, "rear not clear: turn without reversing");
@@ -138,7 +140,7 @@ fn standing_up_is_not_stuck() {
     let mut t = 0;
     for _ in 0..500 {
         t += 20 * MS;
-        assert!(!m.step(t, 1.0, 1.0, forward(), true, false).mark_ahead);
+        assert!(!m.step(t, 1.0, 1.0, forward(), || true, false).mark_ahead);
     }
     assert_eq!(m.detections, 0);
 }
@@ -147,7 +149,7 @@ fn standing_up_is_not_stuck() {
 fn nan_pose_passes_through_without_panicking() {
     let mut m = StuckMonitor::default();
     for i in 0..300u64 {
-        let out = m.step(i * 20 * MS, f32::NAN, 0.0, forward(), true, true);
+        let out = m.step(i * 20 * MS, f32::NAN, 0.0, forward(), || true, true);
         assert_eq!(out.cmd, forward());
     }
     assert_eq!(m.detections, 0);
@@ -159,23 +161,8 @@ fn nan_pose_passes_through_without_panicking() {
 fn navigator_marks_ahead_and_replans_when_pinned() {
     let (rows, cols) = (80, 80);
     let obstacle = vec![0u8; rows * cols];
-    let map = MapView {
-        obstacle: &obstacle,
-        avoid: None,
-        rows,
-        cols,
-        origin_x: 0.0,
-        origin_y: 0.0,
-        resolution_m: 0.05,
-        floor: 0,
-    };
-    let goal = GoalSpec {
-        x: 3.5,
-        y: 2.0,
-        radius_m: 0.2,
-        stop_at_goal: false,
-        block: None,
-    };
+    let map = common::open_map(&obstacle, rows, cols);
+    let goal = common::goal_at(3.5, 2.0, 0.2);
     let mut nav = Navigator::new(NavParams::default());
     let (x, y, yaw) = (1.0, 2.0, 0.0);
     let free_before = {

@@ -15,7 +15,9 @@ pub(super) fn write(
     frontier: &[u8],
     res: &mfnp_planner::frontier::FrontierResult,
 ) {
-    let Some(dir) = std::env::var_os("MFNP_DEBUG_FRONTIER_DIR") else {
+    // Read once: this runs on every extraction.
+    static DIR: std::sync::OnceLock<Option<std::ffi::OsString>> = std::sync::OnceLock::new();
+    let Some(dir) = DIR.get_or_init(|| std::env::var_os("MFNP_DEBUG_FRONTIER_DIR")) else {
         return;
     };
     let w = &inp.map;

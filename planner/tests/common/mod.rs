@@ -47,3 +47,28 @@ pub fn random_boxes(
     }
     g
 }
+
+/// A map window with no obstacles at 5 cm, origin (0, 0), floor 0, over `obstacle`.
+pub fn open_map(obstacle: &[u8], rows: usize, cols: usize) -> mfnp_planner::navigate::MapView<'_> {
+    mfnp_planner::navigate::MapView {
+        obstacle,
+        avoid: None,
+        rows,
+        cols,
+        origin_x: 0.0,
+        origin_y: 0.0,
+        resolution_m: 0.05,
+        floor: 0,
+    }
+}
+
+/// An exploration-style goal (no stop on arrival, nothing blocked) at world (x, y).
+pub fn goal_at(x: f32, y: f32, radius_m: f32) -> mfnp_planner::navigate::GoalSpec {
+    mfnp_planner::navigate::GoalSpec {
+        x,
+        y,
+        radius_m,
+        stop_at_goal: false,
+        block: None,
+    }
+}
