@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 # Turns the decider's frontier dumps (MFNP_DEBUG_FRONTIER_DIR, see
 # decider/src/process/frontier_dump.rs) into PNGs next to them: grey explored, blue obstacles,
-# red frontier, cyan stairs, green the agent, magenta the best candidate, yellow the others.
+# red frontier, stairs by height (cyan level, orange above the floor, violet below), green the agent, magenta the best candidate, yellow the others.
 #   python3 scripts/frontier_png.py DIR/*.bin
 import sys, struct, zlib, glob, os
 def png(path, w, h, rgb):
@@ -12,14 +12,17 @@ for f in sys.argv[1:]:
     b = open(f, 'rb').read()
     rows, cols, ar, ac = struct.unpack('<4I', b[:16]); n = rows*cols
     obs = b[16:16+n]; exp = b[16+n:16+2*n]; fr = b[16+2*n:16+3*n]; st = b[16+3*n:16+4*n]
-    cands = [struct.unpack('<3I', b[16+4*n+12*i:16+4*n+12*i+12]) for i in range((len(b)-16-4*n)//12)]
+    sh = b[16+4*n:16+5*n]  # stair height codes: 128 + h/0.05 m, 0 = none
+    cands = [struct.unpack('<3I', b[16+5*n+12*i:16+5*n+12*i+12]) for i in range((len(b)-16-5*n)//12)]
     rgb = bytearray(3*n)
     for i in range(n):
         c = (40,40,40)
         if exp[i] > 0: c = (200,200,200)
         if obs[i] > 0: c = (0,0,180)
         if fr[i]: c = (255,0,0)
-        if st[i] > 0: c = (0,min(255,60+st[i]*20),255)
+        if st[i] > 0:
+            h = (sh[i] - 128) * 0.05 if sh[i] else 0.0
+            c = (0,220,255) if abs(h) <= 0.4 else ((255,min(255,int(100+h*50)),0) if h > 0 else (min(255,int(150-h*35)),0,255))
         rgb[3*i:3*i+3] = bytes(c)
     def mark(r, c, col, k=3):
         for rr in range(max(0,r-k), min(rows,r+k+1)):

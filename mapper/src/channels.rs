@@ -7,9 +7,12 @@
 //! | 2 | current position | 255 in the agent's block this update, 0 elsewhere |
 //! | 3 | past positions | 255 wherever the agent's block has ever been |
 //! | 4 .. 4+n | object `categories[k]` | confident points of that class in its height band, saturating |
-//! | 4+n (last) | stairs | confident `STAIRS` points in the stair band, saturating |
+//! | 4+n | stairs | confident `STAIRS` points in the stair band, saturating |
+//! | 5+n (last) | stair height | highest stair point seen in the cell, `stair_height_code` (0 = none) |
 //!
-//! Stair points never add obstacle evidence, so a planner can walk stairs.
+//! Stair points never add obstacle evidence, so a planner can walk stairs. The stair height
+//! tells the end of a flight that is level with this floor (where it is entered) from the end
+//! that is a floor above or below.
 
 use mfnp_shared::category;
 use serde::{Deserialize, Serialize};
@@ -20,6 +23,8 @@ pub const CURRENT_POSITION: usize = 2;
 pub const PAST_POSITIONS: usize = 3;
 /// First semantic (object) channel.
 pub const FIRST_OBJECT: usize = 4;
+/// Channels after the fixed ones that hold no point counts (the stair height, last).
+pub const NON_EVIDENCE_TAIL: usize = 1;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum ChannelKind {
@@ -29,6 +34,7 @@ pub enum ChannelKind {
     PastPositions,
     Object,
     Stairs,
+    StairHeight,
 }
 
 /// One row of the channel table sent with the window header.
@@ -41,7 +47,7 @@ pub struct ChannelInfo {
     pub name: &'static str,
 }
 
-/// Channel table for a category list: `4 + categories.len() + 1` rows.
+/// Channel table for a category list: `4 + categories.len() + 2` rows.
 pub fn channel_table(categories: &[u8]) -> Vec<ChannelInfo> {
     let fixed = [
         (ChannelKind::Obstacle, "obstacle"),
@@ -57,11 +63,10 @@ pub fn channel_table(categories: &[u8]) -> Vec<ChannelInfo> {
                 .iter()
                 .map(|&c| (ChannelKind::Object, c, category::name(c))),
         )
-        .chain(std::iter::once((
-            ChannelKind::Stairs,
-            category::STAIRS,
-            "stairs",
-        )))
+        .chain([
+            (ChannelKind::Stairs, category::STAIRS, "stairs"),
+            (ChannelKind::StairHeight, category::VOID, "stair_height"),
+        ])
         .enumerate()
         .map(|(index, (kind, category, name))| ChannelInfo {
             index,

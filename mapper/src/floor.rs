@@ -38,7 +38,12 @@ impl FloorMap {
             data: vec![0; channels * n * n],
             window_rc: (centre, centre),
             explored_cells: 0,
-            evidence_cells: vec![0; channels - crate::channels::FIRST_OBJECT],
+            evidence_cells: vec![
+                0;
+                channels
+                    - crate::channels::FIRST_OBJECT
+                    - crate::channels::NON_EVIDENCE_TAIL
+            ],
             stairs_box: CellBox::EMPTY,
             stairs_region: None,
             agent_box: None,

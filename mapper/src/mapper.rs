@@ -246,7 +246,8 @@ impl Mapper {
         let nn = n * n;
         let (obstacle, rest) = floor.data.split_at_mut(nn);
         let (explored, rest) = rest.split_at_mut(nn);
-        let semantic = &mut rest[2 * nn..];
+        let semantic_len = rest.len() - 3 * nn;
+        let (semantic, stair_height) = rest[2 * nn..].split_at_mut(semantic_len);
         self.bins.reset();
         self.crossed.fill(0);
         let cfg = PassConfig {
@@ -270,6 +271,7 @@ impl Mapper {
         let mut out = PassOutput {
             obstacle,
             semantic,
+            stair_height,
             crossed: &mut self.crossed,
             stairs_box: &mut floor.stairs_box,
             bins: &mut self.bins,
@@ -374,9 +376,12 @@ impl Mapper {
             // Obstacles are heights above the floor: those marked against another reference
             // height (the agent was still climbing) would turn the new floor's own surface into
             // a wall. A provisional floor is re-anchored, so its obstacle evidence starts over.
+            // Stair heights are relative to the floor too.
             if (ground - f.height_m).abs() > PROVISIONAL_REANCHOR_M {
                 let n2 = f.n * f.n;
                 f.data[channels::OBSTACLE * n2..(channels::OBSTACLE + 1) * n2].fill(0);
+                let last = f.channels - 1;
+                f.data[last * n2..].fill(0);
             }
             f.height_m = ground;
             if settled.is_some() && !near_stairs(f, stairs_ch, agent, thr) {

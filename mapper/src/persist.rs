@@ -17,7 +17,7 @@ use crate::project::CellBox;
 use crate::stairs::StairRegion;
 
 const MAGIC: &[u8; 8] = b"MFNPMAP\0";
-const VERSION: u32 = 1;
+const VERSION: u32 = 2;
 
 /// Where the snapshot of a graph's mapper lives.
 pub fn snapshot_path(dir: &Path) -> PathBuf {

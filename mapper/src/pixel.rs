@@ -3,6 +3,7 @@
 
 use crate::project::{PassConfig, PixelCounts, RowScratch};
 use mfnp_shared::category::{OBJECT_BASE, STAIRS};
+use mfnp_shared::msg::STAIR_HEIGHT_STEP_M;
 
 /// Branch-free per-pixel geometry of one row; returns the mapped point count. On x86-64 the
 /// body is also compiled for AVX2+FMA and AVX-512 and picked at run time (the baseline SSE2 build spills
@@ -105,6 +106,7 @@ fn first_phase_generic(
     let (st_lo, st_hi) = cfg.stairs_band;
     let (idx, fwd, near) = (&mut row.idx[..w], &mut row.fwd[..w], &mut row.near[..w]);
     let (obs, sem) = (&mut row.obstacle[..w], &mut row.semantic[..w]);
+    let hq = &mut row.height[..w];
     let (cx, cy, xu2) = (&f.col_x[..w], &f.col_y[..w], &f.col_xu2[..w]);
     let (crow, qrow) = (&crow[..w], &qrow[..w]);
     // few accumulators keep the vector loop in registers; the other counts follow from them
@@ -138,6 +140,7 @@ fn first_phase_generic(
         near[u] = if ob { fw } else { f32::INFINITY };
         obs[u] = ob as u8;
         sem[u] = (point & labelled & (qrow[u] >= cfg.min_conf)) as u8;
+        hq[u] = height_code(h);
         measured_n += measured as u32;
         mapped += point as u32;
     }
@@ -154,6 +157,13 @@ fn first_phase_generic(
     mapped
 }
 
+/// `mfnp_shared::msg::stair_height_code` in a form that vectorises (h is finite here: the depth
+/// is clamped).
+#[inline(always)]
+fn height_code(h: f32) -> u8 {
+    to_i32(h * (1.0 / STAIR_HEIGHT_STEP_M) + 128.5, 255.0).max(1) as u8
+}
+
 /// Truncation of `x` clamped to `[0, hi]` (NaN -> 0). Rust's saturating `as i32` is scalarised by
 /// LLVM on x86; clamping first makes the unchecked conversion sound and vectorisable.
 #[inline(always)]
@@ -162,4 +172,18 @@ pub(crate) fn to_i32(x: f32, hi: f32) -> i32 {
     let c = x.max(0.0).min(hi);
     // SAFETY: c is finite and within [0, hi] with hi < 2^31.
     unsafe { c.to_int_unchecked::<i32>() }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::height_code;
+    use mfnp_shared::msg::stair_height_code;
+
+    #[test]
+    fn inline_height_code_matches_the_contract() {
+        for k in -700..=700 {
+            let h = k as f32 * 0.0131;
+            assert_eq!(height_code(h), stair_height_code(h), "h = {h}");
+        }
+    }
 }

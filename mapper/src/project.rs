@@ -102,6 +102,8 @@ pub(crate) struct PassOutput<'a> {
     pub obstacle: &'a mut [u8],
     /// All semantic planes (objects then stairs), contiguous.
     pub semantic: &'a mut [u8],
+    /// Highest stair point per cell (`stair_height_code`).
+    pub stair_height: &'a mut [u8],
     /// Per semantic plane: cells that reached the evidence threshold in this pass.
     pub crossed: &'a mut [u32],
     /// Grows over the stair cells that reached the threshold.
@@ -118,6 +120,8 @@ pub(crate) struct RowScratch {
     pub(crate) obstacle: Vec<u8>,
     /// Candidate for a semantic plane: in the map, confident, object or stair id in its band.
     pub(crate) semantic: Vec<u8>,
+    /// `stair_height_code` of the point's height above the floor.
+    pub(crate) height: Vec<u8>,
     /// Rows whose bin index per column is (nearly) identical are reduced column-wise
     /// (vectorised) and scattered into the bins once: for a level camera once per frame.
     /// The bins depend on the row only through `1/a`, so a block is keyed by it.
@@ -136,6 +140,7 @@ impl RowScratch {
             near: Vec::new(),
             obstacle: Vec::new(),
             semantic: Vec::new(),
+            height: Vec::new(),
             block_bin: Vec::new(),
             block_far: Vec::new(),
             block_near: Vec::new(),
@@ -158,6 +163,7 @@ impl RowScratch {
         }
         self.obstacle.resize(w, 0);
         self.semantic.resize(w, 0);
+        self.height.resize(w, 0);
         self.block_open = false;
     }
 }
@@ -236,11 +242,17 @@ fn scatter_obstacles(row: &RowScratch, obstacle: &mut [u8]) {
 #[inline(never)]
 fn scatter_semantic(cfg: &PassConfig, crow: &[u8], row: &RowScratch, out: &mut PassOutput) {
     let nn = cfg.n * cfg.n;
+    let stairs = cfg.lut.plane[STAIRS as usize];
     let (mut prev, mut acc) = (0usize, 0u32);
     for_each_set(&row.semantic, |u| {
         let p = cfg.lut.plane[crow[u] as usize];
         if p != CategoryLut::UNMAPPED {
-            let key = p as usize * nn + row.idx[u] as usize;
+            let i = row.idx[u] as usize;
+            if p == stairs {
+                let h = &mut out.stair_height[i];
+                *h = (*h).max(row.height[u]);
+            }
+            let key = p as usize * nn + i;
             if key != prev {
                 add_semantic(cfg, out, prev, acc);
                 (prev, acc) = (key, 0);

@@ -1,6 +1,6 @@
 //! Analytic scenes: the expected cells follow from geometry.
 
-use mfnp_mapper::channels::{EXPLORED, FIRST_OBJECT, OBSTACLE, PAST_POSITIONS};
+use mfnp_mapper::channels::{ChannelKind, EXPLORED, FIRST_OBJECT, OBSTACLE, PAST_POSITIONS};
 use mfnp_mapper::synth::Scene;
 use mfnp_mapper::{MapError, MapParams, Mapper};
 use mfnp_shared::camera::Intrinsics;
@@ -161,7 +161,8 @@ fn stairs_are_mapped_as_stairs_not_obstacles() {
     let p = level();
     let s = m.update(&scene.render(&k, &p).frame(), &p).unwrap().clone();
     assert!(cells(&m, OBSTACLE, 1).is_empty());
-    let stairs_ch = m.num_channels() - 1;
+    let stairs_ch = m.num_channels() - 2;
+    assert_eq!(m.channels()[stairs_ch].category, STAIRS);
     assert!(!cells(&m, stairs_ch, 1).is_empty());
     let loc = s.stairs.expect("stair region");
     assert!(loc.cells > 10 && s.stairs_cells >= loc.cells);
@@ -396,16 +397,17 @@ fn explored_growth_is_proportional() {
 fn channel_table_layout() {
     let m = Mapper::new(MapParams::default()).unwrap();
     let t = m.channels();
-    assert_eq!(t.len(), 4 + category::NUM_OBJECTS + 1);
+    assert_eq!(t.len(), 4 + category::NUM_OBJECTS + 2);
     assert_eq!(t[FIRST_OBJECT].category, CHAIR);
-    assert_eq!(t.last().unwrap().category, STAIRS);
+    assert_eq!(t[t.len() - 2].category, STAIRS);
+    assert_eq!(t.last().unwrap().kind, ChannelKind::StairHeight);
     assert_eq!(m.window_len(), t.len() * 480 * 480);
     let few = Mapper::new(MapParams {
         categories: vec![TABLE],
         ..MapParams::default()
     })
     .unwrap();
-    assert_eq!(few.num_channels(), 6);
+    assert_eq!(few.num_channels(), 7);
     assert!(Mapper::new(MapParams {
         categories: vec![STAIRS],
         ..MapParams::default()
@@ -511,4 +513,66 @@ fn hand_built_frames_follow_the_camera_convention() {
         .iter()
         .chain(&cells(&m, OBSTACLE, 1))
         .all(|&(_, c)| (c as f32 - wall_col).abs() <= 1.0));
+}
+
+/// Mean stair height (metres above the map's floor) over the stair cells in a band of x.
+fn mean_stair_height(m: &Mapper, x0: f32, x1: f32) -> Option<f32> {
+    use mfnp_shared::msg::stair_height_m;
+    let f = m.floor(m.current_floor().unwrap()).unwrap();
+    let n = f.cells();
+    let plane = f.plane(m.num_channels() - 1);
+    let (c0, c1) = (col_of(m, x0), col_of(m, x1));
+    let hs: Vec<f32> = plane
+        .iter()
+        .enumerate()
+        .filter(|&(i, _)| ((i % n) as f32) >= c0 && ((i % n) as f32) < c1)
+        .filter_map(|(_, &v)| stair_height_m(v))
+        .collect();
+    (!hs.is_empty()).then(|| hs.iter().sum::<f32>() / hs.len() as f32)
+}
+
+/// Eight steps of 0.17 m rising along +x from x = `x0`, on a floor at z = `base`.
+fn flight(scene: &mut Scene, x0: f32, base: f32) {
+    for s in 0..8 {
+        let x = x0 + 0.25 * s as f32;
+        scene.push(
+            [x, -0.5, base],
+            [x0 + 2.0, 0.5, base + 0.17 * (s + 1) as f32],
+            STAIRS,
+        );
+    }
+}
+
+#[test]
+fn stair_height_tells_the_foot_of_a_flight_from_its_head_seen_from_below() {
+    let k = Intrinsics::default();
+    let mut scene = Scene::default();
+    scene.floor(0.0);
+    flight(&mut scene, 2.0, 0.0);
+    let mut m = Mapper::new(MapParams::default()).unwrap();
+    let p = level();
+    m.update(&scene.render(&k, &p).frame(), &p).unwrap();
+    let foot = mean_stair_height(&m, 2.0, 2.5).expect("foot seen");
+    let head = mean_stair_height(&m, 3.5, 4.0).expect("head seen");
+    assert!(foot < 0.5, "foot {foot}");
+    assert!(head > 0.9, "head {head}");
+    assert!(foot >= 0.0 && head <= 1.4, "foot {foot} head {head}");
+}
+
+#[test]
+fn stair_height_is_negative_for_a_flight_going_down() {
+    // The agent stands on an upper floor (z = 1.36) east of the head of a flight, looking down it:
+    // the head (x = 4) is level with this floor, the foot (x = 2) 1.2 m below it.
+    let k = Intrinsics::default();
+    let mut scene = Scene::default();
+    scene.push([4.0, -3.0, 1.26], [9.0, 3.0, 1.36], category::FLOOR);
+    scene.floor(0.0);
+    flight(&mut scene, 2.0, 0.0);
+    let mut m = Mapper::new(MapParams::default()).unwrap();
+    let p = pose(4.6, 0.0, 1.36 + 0.88, 180.0, -40.0);
+    m.update(&scene.render(&k, &p).frame(), &p).unwrap();
+    let foot = mean_stair_height(&m, 2.0, 2.5).expect("foot seen");
+    let head = mean_stair_height(&m, 3.5, 4.0).expect("head seen");
+    assert!(foot < -0.8, "foot {foot}");
+    assert!(head > -0.5 && head <= 0.05, "head {head}");
 }

@@ -81,6 +81,7 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
     let mut world: Option<(u64, World, Vec<GoalEnv>)> = None;
     let mut seq = 0u64;
     let resend_ns = ms_to_ns(cfg.sim.lockstep_resend_ms);
+    let trajectory_dir = std::env::var_os("MFNP_DEBUG_TRAJECTORY_DIR").map(PathBuf::from);
     let total = episodes.len();
     for (index, ep) in episodes.iter().enumerate() {
         if shutdown.requested() {
@@ -188,7 +189,18 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
                 ports.cmds.wait(Duration::from_millis(20));
             }
         };
-        let result = run_episode(w, goals, ep, &mut policy, None);
+        let mut trajectory = Vec::new();
+        let wants_trajectory = trajectory_dir.is_some();
+        let result = run_episode(
+            w,
+            goals,
+            ep,
+            &mut policy,
+            wants_trajectory.then_some(&mut trajectory),
+        );
+        if let Some(dir) = &trajectory_dir {
+            write_trajectory(dir, &ep.episode_id, &trajectory);
+        }
         if aborted {
             tracing::info!(episode = %ep.episode_id, "episode interrupted; not recorded");
             break;
@@ -211,6 +223,22 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
     drop(out);
     write_summary(&results_path, &out_dir.join("summary.json"))?;
     Ok(())
+}
+
+/// Debug aid (`MFNP_DEBUG_TRAJECTORY_DIR`): the agent's states of one episode as JSON lines,
+/// one per step, for `mfnp-sim render-map --trajectory`. A failed write is logged, not fatal.
+fn write_trajectory(dir: &std::path::Path, episode_id: &str, states: &[mfnp_sim::AgentState]) {
+    let path = dir.join(format!("{}.jsonl", episode_id.replace('/', "_")));
+    let mut text = String::new();
+    for s in states {
+        if let Ok(line) = serde_json::to_string(s) {
+            text.push_str(&line);
+            text.push('\n');
+        }
+    }
+    if let Err(e) = std::fs::create_dir_all(dir).and_then(|()| std::fs::write(&path, text)) {
+        tracing::warn!(path = %path.display(), error = %e, "trajectory not written");
+    }
 }
 
 /// Recomputes the summary from every recorded episode (including earlier, resumed runs).

@@ -87,8 +87,12 @@ fn map(f: &CameraFrame, k: &Intrinsics) -> (usize, usize) {
             .unwrap()
             .index
     };
-    let stairs = m.num_channels() - 1;
-    assert_eq!(channel(STAIRS), stairs, "stairs is the last channel");
+    let stairs = m.num_channels() - 2;
+    assert_eq!(
+        channel(STAIRS),
+        stairs,
+        "stairs is the last channel before the stair height"
+    );
     let floor = m.floor(m.current_floor().unwrap()).unwrap();
     let count = |ch: usize| floor.plane(ch).iter().filter(|&&v| v > 0).count();
     (count(stairs), count(channel(SINK)))

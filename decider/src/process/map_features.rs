@@ -2,7 +2,9 @@
 //! surroundings of a frontier candidate.
 
 use mfnp_shared::category;
+use mfnp_shared::msg::CH_TAG_STAIR_HEIGHT;
 
+use super::flights::{self, Axis};
 use crate::inter_floor::{Direction, StairRegion};
 use crate::Point2;
 
@@ -70,20 +72,60 @@ pub fn target_cells(
     best.map(|(_, p)| (n, p))
 }
 
-/// The flight as mapped. Its cells are reduced to their principal axis; the entrance is the axis
-/// end that adjoins explored free floor (the foot of a flight seen from below, or its head seen
-/// from above, is walkable floor; the far end seen from here is not), approached from outside
-/// along the axis, since a flight cannot be stepped onto from its sides. The far end is pushed
-/// beyond the last stair seen so that the agent walks off the flight. The direction is a guess the
-/// map cannot make: up from the start floor, down above it.
+/// The flight to take, as mapped. With the stair height channel the stair cells are split into
+/// flights and each one's entry (the end level with this floor) and direction are read off the
+/// heights (`flights`); among them one going `prefer`, else the nearest, is taken. Without
+/// heights, or when no flight's ends are told apart, `axis_region` guesses from the floor around
+/// the ends.
 pub fn stair_region(
     w: &MapWindow,
     min_points: u8,
     agent: Point2,
     floor: i32,
+    prefer: Option<Direction>,
 ) -> Option<StairRegion> {
-    let stairs_ch = w.channel_of(category::STAIRS)?;
-    let plane = w.plane(stairs_ch);
+    let plane = w.plane(w.channel_of(category::STAIRS)?);
+    let heights = w
+        .channel_of(CH_TAG_STAIR_HEIGHT)
+        .map(|ch| w.plane(ch))
+        .filter(|h| h.len() == plane.len());
+    if let Some(heights) = heights {
+        let found = flights::flights(w, plane, heights, min_points);
+        tracing::trace!(?found, "flights");
+        if let Some(f) = flights::choose(&found, agent, prefer) {
+            return Some(region_of(&f.axis, f.entry_sign, f.direction));
+        }
+    }
+    axis_region(w, plane, min_points, agent, floor)
+}
+
+/// Entrance 0.35 m outside the entry end along the axis (a flight cannot be stepped onto from its
+/// sides); far end 0.8 m beyond the last stair seen, so that the agent walks off the flight.
+fn region_of(axis: &Axis, entry_sign: f32, direction: Direction) -> StairRegion {
+    let (entry, far) = if entry_sign < 0.0 {
+        (axis.tmin, axis.tmax)
+    } else {
+        (axis.tmax, axis.tmin)
+    };
+    StairRegion {
+        direction,
+        centroid: axis.centroid,
+        entrance: axis.at(entry + entry_sign * 0.35),
+        far_end: axis.at(far - entry_sign * 0.8),
+    }
+}
+
+/// The fallback without heights: all stair cells reduced to one principal axis; the entrance is
+/// the axis end that adjoins more explored free floor (the far end of a flight seen from below is
+/// not floor), the nearer one on a tie. The direction is a guess: up from the start floor, down
+/// above it.
+fn axis_region(
+    w: &MapWindow,
+    plane: &[u8],
+    min_points: u8,
+    agent: Point2,
+    floor: i32,
+) -> Option<StairRegion> {
     let pts: Vec<Point2> = plane
         .iter()
         .enumerate()
@@ -93,25 +135,9 @@ pub fn stair_region(
     if pts.len() < 10 {
         return None;
     }
-    let n = pts.len() as f32;
-    let (sx, sy) = pts.iter().fold((0.0, 0.0), |(x, y), p| (x + p.x, y + p.y));
-    let centroid = Point2::new(sx / n, sy / n);
-    let (mut cxx, mut cxy, mut cyy) = (0.0f32, 0.0f32, 0.0f32);
-    for p in &pts {
-        let (dx, dy) = (p.x - centroid.x, p.y - centroid.y);
-        cxx += dx * dx;
-        cxy += dx * dy;
-        cyy += dy * dy;
-    }
-    // Principal axis of the 2x2 covariance.
-    let angle = 0.5 * (2.0 * cxy).atan2(cxx - cyy);
-    let (uy, ux) = angle.sin_cos();
-    let proj = |p: &Point2| (p.x - centroid.x) * ux + (p.y - centroid.y) * uy;
-    let (tmin, tmax) = pts.iter().fold((f32::MAX, f32::MIN), |(a, b), p| {
-        (a.min(proj(p)), b.max(proj(p)))
-    });
-    let end = |t: f32| Point2::new(centroid.x + ux * t, centroid.y + uy * t);
-    let (e0, e1) = (end(tmin), end(tmax));
+    let axis = Axis::of(&pts)?;
+    let (ux, uy) = (axis.ux, axis.uy);
+    let (e0, e1) = (axis.at(axis.tmin), axis.at(axis.tmax));
     // Free, explored, non-stair cells just outside each end.
     let walkable_beyond = |e: Point2, sign: f32| -> u32 {
         let probe = Point2::new(e.x + sign * ux * 0.5, e.y + sign * uy * 0.5);
@@ -139,27 +165,12 @@ pub fn stair_region(
     } else {
         e0.dist(agent) <= e1.dist(agent)
     };
-    let (entry, entry_sign, far, far_sign) = if first {
-        (e0, -1.0, e1, 1.0)
-    } else {
-        (e1, 1.0, e0, -1.0)
-    };
-    let entrance = Point2::new(
-        entry.x + entry_sign * ux * 0.35,
-        entry.y + entry_sign * uy * 0.35,
-    );
-    let far_end = Point2::new(far.x + far_sign * ux * 0.8, far.y + far_sign * uy * 0.8);
     let direction = if floor <= 0 {
         Direction::Up
     } else {
         Direction::Down
     };
-    Some(StairRegion {
-        direction,
-        centroid,
-        entrance,
-        far_end,
-    })
+    Some(region_of(&axis, if first { -1.0 } else { 1.0 }, direction))
 }
 
 /// Objects (id, cells) and the explored fraction in a square of `half` cells around (r, c).

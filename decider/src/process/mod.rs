@@ -2,6 +2,7 @@
 //! reasons on `policy/events`. In lockstep the goal answers that very frame; in real time the
 //! planner uses whatever goal is newest.
 
+mod flights;
 mod frontier_dump;
 mod llm_glue;
 pub mod map_features;
@@ -135,6 +136,7 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
             map: window,
             summary: &s,
             floor: h.floor,
+            floor_z: h.floor_z,
             agent: Point2::new(h.agent_x, h.agent_y),
             on_stairs: state.is_some_and(|st| st.on_stairs != 0),
         });

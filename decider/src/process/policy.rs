@@ -13,7 +13,9 @@ use mfnp_shared::msg::{
 
 use super::map_features::{stair_region, surroundings, target_cells, MapWindow};
 use crate::candidates::{Candidate, CandidateSelector, LlmPick, Selection, SelectorConfig};
-use crate::inter_floor::{FloorGoal, FloorObservation, FloorState, InterFloor, InterFloorConfig};
+use crate::inter_floor::{
+    Direction, FloorGoal, FloorObservation, FloorState, InterFloor, InterFloorConfig,
+};
 use crate::stair_policy::{CategorySet, PSource, StairInputs, StairPolicyConfig, TermSwitches};
 use crate::target::{TargetConfig, TargetDetector, TargetEvent, TargetEvidence, TargetState};
 use crate::Point2;
@@ -99,6 +101,8 @@ pub struct StepInput<'a> {
     pub map: MapWindow<'a>,
     pub summary: &'a MapSummary,
     pub floor: i32,
+    /// Height of this floor's walking surface (the map header's `floor_z`).
+    pub floor_z: f32,
     pub agent: Point2,
     pub on_stairs: bool,
 }
@@ -148,8 +152,29 @@ pub struct Policy {
     at_entrance: bool,
     traverse_goal: Option<Point2>,
     flight: Option<(Point2, Point2)>,
+    /// Walking-surface heights of the floors visited this episode.
+    visited_z: Vec<f32>,
     /// How long the last frontier candidate extraction took (for the profiler).
     frontier_ns: Option<u64>,
+}
+
+/// Radius of the stair entrance goal, metres.
+const ENTRANCE_RADIUS_M: f32 = 0.3;
+/// The agent is at the entrance within this distance of it. The planner counts a goal reached up
+/// to its stop radius (0.25 m) outside the goal disc, and then only turns: a tighter test here
+/// would leave the agent turning at the entrance until the floor change times out.
+const ENTRANCE_REACHED_M: f32 = ENTRANCE_RADIUS_M + 0.25 + 0.1;
+
+/// The way to floors not visited yet, when only one way is new: down if every other floor
+/// visited is above this one, up if every one is below.
+fn unvisited_direction(visited_z: &[f32], z: f32) -> Option<Direction> {
+    let above = visited_z.iter().any(|&v| v > z + 1.0);
+    let below = visited_z.iter().any(|&v| v < z - 1.0);
+    match (above, below) {
+        (true, false) => Some(Direction::Down),
+        (false, true) => Some(Direction::Up),
+        _ => None,
+    }
 }
 
 fn event(kind: EventKind, values: &[f32], text: impl Into<String>) -> EventOut {
@@ -184,6 +209,7 @@ impl Policy {
             at_entrance: false,
             traverse_goal: None,
             flight: None,
+            visited_z: Vec::new(),
             frontier_ns: None,
         }
     }
@@ -276,12 +302,17 @@ impl Policy {
             on_stairs: inp.on_stairs,
         });
         self.drain_floor_events(&mut events);
-        let region = stair_region(&inp.map, self.cfg.min_points, inp.agent, inp.floor);
+        if inp.floor_z.is_finite() && !self.visited_z.iter().any(|z| (z - inp.floor_z).abs() < 1.0)
+        {
+            self.visited_z.push(inp.floor_z);
+        }
+        let prefer = unvisited_direction(&self.visited_z, inp.floor_z);
+        let region = stair_region(&inp.map, self.cfg.min_points, inp.agent, inp.floor, prefer);
         match floor_goal {
             FloorGoal::StairEntrance(p) => {
                 // At the foot of the flight: head up it (the state machine follows once the
                 // robot reports being on the stairs).
-                if p.dist(inp.agent) < 0.5 {
+                if p.dist(inp.agent) < ENTRANCE_REACHED_M {
                     self.at_entrance = true;
                 }
                 if self.at_entrance && region.is_some() {
@@ -295,7 +326,7 @@ impl Policy {
                 let goal = GoalOut {
                     kind,
                     point,
-                    radius_m: 0.3,
+                    radius_m: ENTRANCE_RADIUS_M,
                     stop_at_goal: false,
                     block: None,
                     epoch: 0,
@@ -385,7 +416,7 @@ impl Policy {
                         let goal = GoalOut {
                             kind: GOAL_STAIRS_ENTRY,
                             point: r.entrance,
-                            radius_m: 0.3,
+                            radius_m: ENTRANCE_RADIUS_M,
                             stop_at_goal: false,
                             block: None,
                             epoch: 0,

@@ -14,12 +14,12 @@ pub const INF: f32 = f32::INFINITY;
 /// The value a stencil sees: the distance if frozen, +inf otherwise (sign bit or inf/NaN).
 #[inline(always)]
 pub fn frozen_value(x: f32) -> f32 {
-    if x.to_bits() < 0x7f80_0000 {
-        x
-    } else {
-        INF
-    }
+    // Integer min: every non-final encoding (sign bit set, +inf, NaN) has bits >= +inf's, so
+    // this is one unsigned min with no branch to mispredict on the marching front.
+    f32::from_bits(x.to_bits().min(INF_BITS))
 }
+
+const INF_BITS: u32 = 0x7f80_0000;
 
 /// True when the cell is final.
 #[inline(always)]

@@ -158,11 +158,16 @@ pub fn render_markdown() -> String {
     }
     s.push_str("\n## Constants\n\n");
     s.push_str("- Map channels: 0 obstacle, 1 explored, 2 current position, 3 past positions, then one channel per\n");
-    s.push_str("  object category (`channel_ids` gives the category id of each), and the stairs channel last\n");
+    s.push_str(
+        "  object category (`channel_ids` gives the category id of each), the stairs channel\n",
+    );
     s.push_str(&format!(
-        "  (`channel_ids` = {} = `category::STAIRS`). Fixed channels are tagged 0xF0 + index.\n",
-        crate::category::STAIRS
+        "  (`channel_ids` = {} = `category::STAIRS`), and last the stair height channel (tag {:#04x}:\n",
+        crate::category::STAIRS,
+        super::CH_TAG_STAIR_HEIGHT
     ));
+    s.push_str("  per stair cell the highest stair point, code 128 + h/0.05 m relative to the floor, 0 = none).\n");
+    s.push_str("  Fixed channels are tagged 0xF0 + index.\n");
     s.push_str(
         "- Map cell (r, c) covers x in [origin_x + c*res, +res), y in [origin_y + r*res, +res).\n",
     );

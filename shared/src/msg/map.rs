@@ -9,12 +9,37 @@ pub const MAP_MAX_CHANNELS: usize = 24;
 pub const LOCAL_MAP_CELLS: usize = 480;
 pub const FULL_MAP_CELLS: usize = 960;
 
-/// Fixed channel indices; semantic channels follow from `CH_FIRST_OBJECT`, stairs is last.
+/// Fixed channel indices; semantic channels follow from `CH_FIRST_OBJECT`, then stairs, then
+/// the stair height channel (last).
 pub const CH_OBSTACLE: usize = 0;
 pub const CH_EXPLORED: usize = 1;
 pub const CH_CURRENT: usize = 2;
 pub const CH_PAST: usize = 3;
 pub const CH_FIRST_OBJECT: usize = 4;
+
+/// `channel_ids` tag of the stair height channel: per stair cell the highest stair point seen
+/// there, relative to the map's floor (`stair_height_code`). It tells the head of a flight from
+/// its foot, seen from either floor: the end level with the floor is where the flight is entered.
+pub const CH_TAG_STAIR_HEIGHT: u8 = 0xE0;
+/// Metres per step of the stair height code.
+pub const STAIR_HEIGHT_STEP_M: f32 = 0.05;
+
+/// Code of a stair point `h` metres above the floor (the mapper's vectorised projection computes
+/// the same code inline): 1..=255 (128 = level, 0.05 m steps,
+/// saturating at about +-6.3 m); 0 means no stair point. Larger codes are higher, so a cell keeps
+/// the highest point with a plain `max`. NaN maps to 0 (no point).
+#[inline(always)]
+pub fn stair_height_code(h: f32) -> u8 {
+    if h.is_nan() {
+        return 0;
+    }
+    (h / STAIR_HEIGHT_STEP_M + 128.5).clamp(1.0, 255.0) as u8
+}
+
+/// Height in metres of a stair height code; `None` for 0 (no stair point).
+pub fn stair_height_m(code: u8) -> Option<f32> {
+    (code != 0).then_some((code as f32 - 128.0) * STAIR_HEIGHT_STEP_M)
+}
 
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
@@ -48,7 +73,8 @@ pub struct MapHeader {
     pub agent_y: f32,
     pub agent_yaw: f32,
     /// What each channel holds: for object channels the category id, for the fixed channels
-    /// 0xF0 + index (obstacle, explored, current, past), for the stairs channel `category::STAIRS`.
+    /// 0xF0 + index (obstacle, explored, current, past), for the stairs channel `category::STAIRS`,
+    /// for the stair height channel `CH_TAG_STAIR_HEIGHT`.
     pub channel_ids: [u8; MAP_MAX_CHANNELS],
 }
 

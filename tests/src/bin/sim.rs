@@ -9,7 +9,7 @@ use std::time::Instant;
 const USAGE: &str = "usage:
   mfnp-sim episodes --set val-mini|val|tune|START..END --out FILE.json
   mfnp-sim eval --set NAME --policy oracle|random --out DIR
-  mfnp-sim render-map --seed S [--set NAME --episode ID [--policy oracle|random]] --out DIR
+  mfnp-sim render-map --seed S [--set NAME --episode ID [--policy oracle|random | --trajectory FILE.jsonl]] --out DIR
   mfnp-sim go1-emulator [--bind HOST:PORT] [--seconds N] [--set NAME]
   mfnp-sim render-view --seed S --x X --y Y --floor F --yaw DEG --pitch DEG [--width W --height H] --out DIR";
 
@@ -135,7 +135,9 @@ fn run(args: &[String]) -> Res<()> {
                     return Err(format!("episode is in building {}", ep.building_seed));
                 }
                 let g = GoalEnv::new(&world, ep.category_id);
-                if let Some(p) = o.get("policy") {
+                if let Some(path) = o.get("trajectory") {
+                    traj = read_trajectory(path)?;
+                } else if let Some(p) = o.get("policy") {
                     let mut pol = policy_for(p, &ep)?;
                     let r = mfnp_sim::run_episode(&world, &g, &ep, &mut pol, Some(&mut traj));
                     println!("{}", serde_json::to_string(&r).map_err(|e| e.to_string())?);
@@ -155,6 +157,15 @@ fn run(args: &[String]) -> Res<()> {
         _ => return Err(format!("unknown command {cmd}")),
     }
     Ok(())
+}
+
+/// A trajectory as the lockstep simulator dumps it (`MFNP_DEBUG_TRAJECTORY_DIR`).
+fn read_trajectory(path: &str) -> Res<Vec<mfnp_sim::AgentState>> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
+    text.lines()
+        .enumerate()
+        .map(|(i, l)| serde_json::from_str(l).map_err(|e| format!("{path}:{}: {e}", i + 1)))
+        .collect()
 }
 
 /// The Go1 emulator on its own, at the start of the set's first episode, for `--seconds`.

@@ -1,0 +1,268 @@
+//! Flights of stairs read off the stair and stair height channels.
+//!
+//! The mapper keeps, per stair cell, the highest stair point seen there relative to this floor.
+//! Along a flight's principal axis one end is level with this floor, where the flight is
+//! entered, and the other is a floor above (up) or below (down), seen from either floor.
+
+use mfnp_shared::msg::stair_height_m;
+
+use super::map_features::MapWindow;
+use crate::inter_floor::Direction;
+use crate::Point2;
+
+/// Stair cells this far above (below) the floor belong to a flight going up (down); cells within
+/// it of the floor can be the level end of either.
+const SPLIT_M: f32 = 0.4;
+/// Fewer cells than this are not a flight.
+const MIN_CELLS: usize = 10;
+/// The two ends must differ by this much for the direction to be read off the heights.
+const MIN_RISE_M: f32 = 0.4;
+/// The entry end must be this close to the floor's level.
+const LEVEL_M: f32 = 0.6;
+/// Less rise per metre than this is not a flight (a real one rises ~0.6 m per metre).
+const MIN_SLOPE: f32 = 0.1;
+/// Length of the end bands whose heights are averaged, metres (at most a third of the flight).
+const END_BAND_M: f32 = 0.5;
+
+/// Principal axis of a set of points: centroid, unit direction, projection range.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Axis {
+    pub centroid: Point2,
+    pub ux: f32,
+    pub uy: f32,
+    pub tmin: f32,
+    pub tmax: f32,
+}
+
+impl Axis {
+    pub fn of(pts: &[Point2]) -> Option<Axis> {
+        if pts.is_empty() {
+            return None;
+        }
+        let n = pts.len() as f32;
+        let (sx, sy) = pts.iter().fold((0.0, 0.0), |(x, y), p| (x + p.x, y + p.y));
+        let centroid = Point2::new(sx / n, sy / n);
+        let (mut cxx, mut cxy, mut cyy) = (0.0f32, 0.0f32, 0.0f32);
+        for p in pts {
+            let (dx, dy) = (p.x - centroid.x, p.y - centroid.y);
+            cxx += dx * dx;
+            cxy += dx * dy;
+            cyy += dy * dy;
+        }
+        // Principal axis of the 2x2 covariance.
+        let angle = 0.5 * (2.0 * cxy).atan2(cxx - cyy);
+        let (uy, ux) = angle.sin_cos();
+        let mut a = Axis {
+            centroid,
+            ux,
+            uy,
+            tmin: f32::MAX,
+            tmax: f32::MIN,
+        };
+        for p in pts {
+            let t = a.proj(p);
+            a.tmin = a.tmin.min(t);
+            a.tmax = a.tmax.max(t);
+        }
+        Some(a)
+    }
+
+    /// The axis along which heights `hs` of points `pts` rise fastest (least-squares plane
+    /// h = a + b x + c y; the axis is (b, c)): a flight's direction whatever the shape of the part
+    /// seen (a flight seen half-way is about as wide as long). `None` when nothing slopes.
+    pub fn uphill(pts: &[Point2], hs: &[f32]) -> Option<Axis> {
+        let mut a = Axis::of(pts)?;
+        let (mut sxx, mut sxy, mut syy, mut sxh, mut syh) = (0.0f32, 0.0, 0.0, 0.0, 0.0);
+        let hm = hs.iter().sum::<f32>() / hs.len().max(1) as f32;
+        for (p, &h) in pts.iter().zip(hs) {
+            let (dx, dy, dh) = (p.x - a.centroid.x, p.y - a.centroid.y, h - hm);
+            sxx += dx * dx;
+            sxy += dx * dy;
+            syy += dy * dy;
+            sxh += dx * dh;
+            syh += dy * dh;
+        }
+        let det = sxx * syy - sxy * sxy;
+        if det.abs() < 1e-9 {
+            // All points on one line: the shape axis, pointed uphill.
+            let up = pts
+                .iter()
+                .zip(hs)
+                .map(|(p, &h)| a.proj(p) * (h - hm))
+                .sum::<f32>();
+            if up == 0.0 {
+                return None;
+            }
+            let k = up.signum();
+            (a.ux, a.uy) = (a.ux * k, a.uy * k);
+        } else {
+            let b = (syy * sxh - sxy * syh) / det;
+            let c = (sxx * syh - sxy * sxh) / det;
+            let g = (b * b + c * c).sqrt();
+            if g.is_nan() || g <= MIN_SLOPE {
+                return None;
+            }
+            (a.ux, a.uy) = (b / g, c / g);
+        }
+        a.tmin = f32::MAX;
+        a.tmax = f32::MIN;
+        for p in pts {
+            let t = a.proj(p);
+            a.tmin = a.tmin.min(t);
+            a.tmax = a.tmax.max(t);
+        }
+        Some(a)
+    }
+
+    pub fn proj(&self, p: &Point2) -> f32 {
+        (p.x - self.centroid.x) * self.ux + (p.y - self.centroid.y) * self.uy
+    }
+
+    pub fn at(&self, t: f32) -> Point2 {
+        Point2::new(self.centroid.x + self.ux * t, self.centroid.y + self.uy * t)
+    }
+}
+
+/// One flight whose direction the heights tell.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Flight {
+    pub axis: Axis,
+    /// +1 when the entry is the `tmax` end, -1 when it is the `tmin` end.
+    pub entry_sign: f32,
+    pub direction: Direction,
+}
+
+impl Flight {
+    pub fn entry_end(&self) -> Point2 {
+        self.axis.at(if self.entry_sign > 0.0 {
+            self.axis.tmax
+        } else {
+            self.axis.tmin
+        })
+    }
+}
+
+/// The flights in the window (`stairs`: evidence counts, `heights`: stair height codes, same
+/// size), each with its entry end and direction; flights whose ends are not told apart are left
+/// out. Up flights are looked for among the stair cells not below the floor, down flights among
+/// those not above it, so that two flights side by side (one up, one down, as in a stairwell)
+/// come out apart while each keeps its level end.
+pub(super) fn flights(w: &MapWindow, stairs: &[u8], heights: &[u8], min_points: u8) -> Vec<Flight> {
+    let mut out = Vec::new();
+    for direction in [Direction::Up, Direction::Down] {
+        let member = |i: usize| {
+            stairs[i] >= min_points
+                && stair_height_m(heights[i]).is_some_and(|h| match direction {
+                    Direction::Up => h >= -SPLIT_M,
+                    Direction::Down => h <= SPLIT_M,
+                })
+        };
+        for cells in components(w.rows, w.cols, member) {
+            out.extend(classify(w, heights, &cells).filter(|f| f.direction == direction));
+        }
+    }
+    out
+}
+
+/// 8-connected components of the cells for which `member` holds.
+fn components(rows: usize, cols: usize, member: impl Fn(usize) -> bool) -> Vec<Vec<usize>> {
+    let mut seen = vec![false; rows * cols];
+    let mut stack = Vec::new();
+    let mut out = Vec::new();
+    for seed in 0..rows * cols {
+        if seen[seed] || !member(seed) {
+            continue;
+        }
+        let mut cells = Vec::new();
+        seen[seed] = true;
+        stack.push(seed);
+        while let Some(i) = stack.pop() {
+            cells.push(i);
+            let (r, c) = (i / cols, i % cols);
+            for dr in -1i32..=1 {
+                for dc in -1i32..=1 {
+                    let (nr, nc) = (r as i32 + dr, c as i32 + dc);
+                    if nr < 0 || nc < 0 || nr as usize >= rows || nc as usize >= cols {
+                        continue;
+                    }
+                    let j = nr as usize * cols + nc as usize;
+                    if !seen[j] && member(j) {
+                        seen[j] = true;
+                        stack.push(j);
+                    }
+                }
+            }
+        }
+        out.push(cells);
+    }
+    out
+}
+
+/// Entry end and direction of one component, if its ends are told apart.
+fn classify(w: &MapWindow, heights: &[u8], members: &[usize]) -> Option<Flight> {
+    if members.len() < MIN_CELLS {
+        return None;
+    }
+    let pts: Vec<Point2> = members
+        .iter()
+        .map(|&i| w.world(i / w.cols, i % w.cols))
+        .collect();
+    let hs: Vec<f32> = members
+        .iter()
+        .map(|&i| stair_height_m(heights[i]).unwrap_or(0.0))
+        .collect();
+    let axis = Axis::uphill(&pts, &hs)?;
+    let band = END_BAND_M.min((axis.tmax - axis.tmin) / 3.0);
+    let (mut lo, mut hi) = ((0.0f32, 0u32), (0.0f32, 0u32));
+    for (p, &h) in pts.iter().zip(&hs) {
+        let t = axis.proj(p);
+        if t <= axis.tmin + band {
+            lo = (lo.0 + h, lo.1 + 1);
+        }
+        if t >= axis.tmax - band {
+            hi = (hi.0 + h, hi.1 + 1);
+        }
+    }
+    if lo.1 == 0 || hi.1 == 0 {
+        return None;
+    }
+    let (h_lo, h_hi) = (lo.0 / lo.1 as f32, hi.0 / hi.1 as f32);
+    if (h_lo - h_hi).abs() < MIN_RISE_M {
+        return None;
+    }
+    let (entry_sign, h_entry, h_far) = if h_lo.abs() <= h_hi.abs() {
+        (-1.0, h_lo, h_hi)
+    } else {
+        (1.0, h_hi, h_lo)
+    };
+    if h_entry.abs() > LEVEL_M {
+        return None;
+    }
+    Some(Flight {
+        axis,
+        entry_sign,
+        direction: if h_far > h_entry {
+            Direction::Up
+        } else {
+            Direction::Down
+        },
+    })
+}
+
+/// The flight to take: one going `prefer` if any, then the one whose entry is nearest.
+pub(super) fn choose(
+    flights: &[Flight],
+    agent: Point2,
+    prefer: Option<Direction>,
+) -> Option<Flight> {
+    flights.iter().copied().min_by(|a, b| {
+        let key = |f: &Flight| {
+            (
+                prefer.is_some_and(|d| d != f.direction),
+                f.entry_end().dist(agent),
+            )
+        };
+        let (ka, kb) = (key(a), key(b));
+        ka.0.cmp(&kb.0).then(ka.1.total_cmp(&kb.1))
+    })
+}
