@@ -10,6 +10,9 @@ use super::map_features::MapWindow;
 use crate::inter_floor::Direction;
 use crate::Point2;
 
+/// Neighbouring cells of one flight differ by less than this (a riser is ~0.18 m, a cell 5 cm);
+/// across the shared edge of two flights side by side heights differ by metres.
+const JOIN_M: f32 = 0.5;
 /// Stair cells this far above (below) the floor belong to a flight going up (down); cells within
 /// it of the floor can be the level end of either.
 const SPLIT_M: f32 = 0.4;
@@ -145,8 +148,9 @@ impl Flight {
 /// The flights in the window (`stairs`: evidence counts, `heights`: stair height codes, same
 /// size), each with its entry end and direction; flights whose ends are not told apart are left
 /// out. Up flights are looked for among the stair cells not below the floor, down flights among
-/// those not above it, so that two flights side by side (one up, one down, as in a stairwell)
-/// come out apart while each keeps its level end.
+/// those not above it, and neighbours join only where their heights are close, so that two
+/// flights side by side (one up, one down, as in a stairwell) come out apart while each keeps its
+/// level end.
 pub(super) fn flights(w: &MapWindow, stairs: &[u8], heights: &[u8], min_points: u8) -> Vec<Flight> {
     let mut out = Vec::new();
     for direction in [Direction::Up, Direction::Down] {
@@ -157,15 +161,23 @@ pub(super) fn flights(w: &MapWindow, stairs: &[u8], heights: &[u8], min_points: 
                     Direction::Down => h <= SPLIT_M,
                 })
         };
-        for cells in components(w.rows, w.cols, member) {
+        let height = |i: usize| stair_height_m(heights[i]).unwrap_or(0.0);
+        let joined = |i: usize, j: usize| (height(i) - height(j)).abs() <= JOIN_M;
+        for cells in components(w.rows, w.cols, member, joined) {
             out.extend(classify(w, heights, &cells).filter(|f| f.direction == direction));
         }
     }
     out
 }
 
-/// 8-connected components of the cells for which `member` holds.
-fn components(rows: usize, cols: usize, member: impl Fn(usize) -> bool) -> Vec<Vec<usize>> {
+/// 8-connected components of the cells for which `member` holds, neighbours joined where
+/// `joined` says so.
+fn components(
+    rows: usize,
+    cols: usize,
+    member: impl Fn(usize) -> bool,
+    joined: impl Fn(usize, usize) -> bool,
+) -> Vec<Vec<usize>> {
     let mut seen = vec![false; rows * cols];
     let mut stack = Vec::new();
     let mut out = Vec::new();
@@ -186,7 +198,7 @@ fn components(rows: usize, cols: usize, member: impl Fn(usize) -> bool) -> Vec<V
                         continue;
                     }
                     let j = nr as usize * cols + nc as usize;
-                    if !seen[j] && member(j) {
+                    if !seen[j] && member(j) && joined(i, j) {
                         seen[j] = true;
                         stack.push(j);
                     }

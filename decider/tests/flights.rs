@@ -1,0 +1,147 @@
+//! The stair region read off the stair and stair height channels: which end of a flight is its
+//! entrance, and whether it goes up or down, seen from either floor.
+
+use mfnp_decider::inter_floor::Direction;
+use mfnp_decider::process::map_features::{stair_region, MapWindow};
+use mfnp_decider::Point2;
+use mfnp_shared::category::STAIRS;
+use mfnp_shared::msg::{stair_height_code, CH_TAG_STAIR_HEIGHT};
+
+const N: usize = 80;
+const RES: f32 = 0.05;
+
+/// Channels: obstacle, explored, current, past, stairs, stair height.
+struct Map {
+    cells: Vec<u8>,
+    ids: [u8; 6],
+}
+
+impl Map {
+    fn new() -> Self {
+        Map {
+            cells: vec![0; 6 * N * N],
+            ids: [0xF0, 0xF1, 0xF2, 0xF3, STAIRS, CH_TAG_STAIR_HEIGHT],
+        }
+    }
+
+    /// Stair cells over rows r0..r1 and cols c0..c1 with height `h(col)` metres.
+    fn flight(&mut self, rows: (usize, usize), cols: (usize, usize), h: impl Fn(usize) -> f32) {
+        for r in rows.0..rows.1 {
+            for c in cols.0..cols.1 {
+                self.cells[4 * N * N + r * N + c] = 5;
+                self.cells[5 * N * N + r * N + c] = stair_height_code(h(c));
+            }
+        }
+    }
+
+    /// Explored free floor everywhere (what the fallback without heights looks at).
+    fn explored(&mut self) {
+        self.cells[N * N..2 * N * N].fill(255);
+    }
+
+    fn window(&self, channels: usize) -> MapWindow<'_> {
+        MapWindow {
+            cells: &self.cells,
+            rows: N,
+            cols: N,
+            channel_ids: &self.ids,
+            channels,
+            origin_x: 0.0,
+            origin_y: 0.0,
+            resolution_m: RES,
+        }
+    }
+}
+
+fn x_of(c: usize) -> f32 {
+    c as f32 * RES
+}
+
+/// Rise of a flight of 0.6 m per metre from `foot` (column), 0 at the foot.
+fn rising_from(foot: usize) -> impl Fn(usize) -> f32 {
+    move |c| 0.6 * (c as f32 - foot as f32) * RES
+}
+
+#[test]
+fn flight_seen_from_below_half_way_is_entered_at_its_foot() {
+    // Only the lower 1.4 m of a 1.4 m wide flight rising east is seen: the stair cells form a
+    // square, so the shape alone cannot tell the flight's axis.
+    let mut m = Map::new();
+    m.explored();
+    m.flight((20, 48), (30, 58), rising_from(30));
+    let agent = Point2::new(x_of(70), x_of(34));
+    let r = stair_region(&m.window(6), 2, agent, 0, None).expect("a flight");
+    assert_eq!(r.direction, Direction::Up);
+    assert!(r.entrance.x < x_of(30), "entrance {:?}", r.entrance);
+    assert!(
+        (r.entrance.y - x_of(34)).abs() < 0.2,
+        "entrance {:?}",
+        r.entrance
+    );
+    assert!(r.far_end.x > x_of(58), "far end {:?}", r.far_end);
+}
+
+#[test]
+fn flight_seen_from_above_is_entered_at_its_head_and_goes_down() {
+    // Seen from the upper floor: the flight falls towards the west, its head (east) level with
+    // this floor. The agent stands beyond the foot end, where the old guess went.
+    let mut m = Map::new();
+    m.explored();
+    m.flight((20, 44), (10, 60), |c| -0.6 * (60 - c) as f32 * RES);
+    let agent = Point2::new(x_of(5), x_of(32));
+    let r = stair_region(&m.window(6), 2, agent, 0, None).expect("a flight");
+    assert_eq!(r.direction, Direction::Down);
+    assert!(r.entrance.x > x_of(60), "entrance {:?}", r.entrance);
+    assert!(r.far_end.x < x_of(10), "far end {:?}", r.far_end);
+}
+
+#[test]
+fn stairwell_flights_side_by_side_come_apart_and_the_unvisited_way_is_taken() {
+    // On a middle floor: the flight up (rows 10..30) rises east from column 10; next to it the
+    // flight down (rows 30..50) falls west from its head at column 60.
+    let mut m = Map::new();
+    m.flight((10, 30), (10, 60), rising_from(10));
+    m.flight((30, 50), (10, 60), |c| -0.6 * (60 - c) as f32 * RES);
+    let agent = Point2::new(x_of(40), x_of(70));
+    let down = stair_region(&m.window(6), 2, agent, 1, Some(Direction::Down)).expect("down");
+    assert_eq!(down.direction, Direction::Down);
+    assert!(down.entrance.x > x_of(60), "{:?}", down.entrance);
+    assert!(down.entrance.y > x_of(30), "{:?}", down.entrance);
+    let up = stair_region(&m.window(6), 2, agent, 1, Some(Direction::Up)).expect("up");
+    assert_eq!(up.direction, Direction::Up);
+    assert!(up.entrance.x < x_of(10), "{:?}", up.entrance);
+    assert!(up.entrance.y < x_of(30), "{:?}", up.entrance);
+}
+
+#[test]
+fn without_heights_the_old_guess_stands() {
+    // A mapper without the stair height channel: the region still comes out (up, from the
+    // start floor), its entrance at an end of the flight's axis.
+    let mut m = Map::new();
+    m.explored();
+    m.flight((20, 40), (10, 60), rising_from(10));
+    let agent = Point2::new(x_of(5), x_of(30));
+    let r = stair_region(&m.window(5), 2, agent, 0, None).expect("a flight");
+    assert_eq!(r.direction, Direction::Up);
+    assert!(
+        r.entrance.x < x_of(10) || r.entrance.x > x_of(60),
+        "{:?}",
+        r.entrance
+    );
+}
+
+#[test]
+fn measured_direction_overrides_the_floor_guess_and_level_cells_do_not() {
+    // On a floor other than the start the old guess is "down". A flight rising from here is up;
+    // stair-labelled cells that never rise (a landing, a mislabelled floor) tell nothing, and
+    // the guess stands.
+    let agent = Point2::new(x_of(5), x_of(30));
+    let mut rising = Map::new();
+    rising.flight((20, 40), (10, 60), rising_from(10));
+    let r = stair_region(&rising.window(6), 2, agent, 1, None).expect("a flight");
+    assert_eq!(r.direction, Direction::Up);
+    let mut level = Map::new();
+    level.flight((20, 40), (10, 60), |_| 0.05);
+    let r = stair_region(&level.window(6), 2, agent, 1, None).expect("the fallback region");
+    assert_eq!(r.direction, Direction::Down);
+}
