@@ -31,6 +31,8 @@ pub fn nav_params(cfg: &Config) -> NavParams {
     p.traversible.inflate_radius =
         ((cfg.planner.robot_radius_m + cfg.planner.clearance_m) / res).round() as usize;
     p.discrete.stop_radius_cells = cfg.planner.stop_radius_m / res;
+    p.discrete.clearance_band_cells = (cfg.planner.clearance_cost_band_m / res).round() as usize;
+    p.discrete.clearance_weight = cfg.planner.clearance_cost_weight;
     p.pursuit.stop_radius_cells = cfg.planner.stop_radius_m / res;
     p.pursuit.cell_size_m = res;
     p

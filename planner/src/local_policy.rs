@@ -88,6 +88,11 @@ pub struct DiscreteParams {
     pub stop_radius_cells: f32,
     /// Candidate cells whose decrease exceeds ratio * offset are inconsistent jumps.
     pub inconsistency_ratio: f32,
+    /// Clearance cost (L3MVN's, our form): within this many cells of a blocked cell (a 9x9
+    /// window for 4) a cell costs `clearance_weight * (band + 1 - distance)` cells on top of
+    /// its goal distance, so short-term goals keep off walls and centre in doorways. 0 = off.
+    pub clearance_band_cells: usize,
+    pub clearance_weight: f32,
 }
 
 impl Default for DiscreteParams {
@@ -98,8 +103,41 @@ impl Default for DiscreteParams {
             deadband_rad: 15f32.to_radians(),
             stop_radius_cells: 5.0,
             inconsistency_ratio: 1.5,
+            clearance_band_cells: 4,
+            clearance_weight: 1.0,
         }
     }
+}
+
+/// Extra cost of cell (r, c) for being near a blocked cell: `weight * (band + 1 - d)` with d
+/// the Euclidean distance (cells) to the nearest blocked cell in the (2 band + 1)^2 window, 0
+/// when none is there. Cells off the grid count as blocked.
+pub fn clearance_cost(
+    trav: &[u8],
+    rows: usize,
+    cols: usize,
+    r: isize,
+    c: isize,
+    band: usize,
+    weight: f32,
+) -> f32 {
+    if band == 0 || weight == 0.0 {
+        return 0.0;
+    }
+    let b = band as isize;
+    let mut best2 = isize::MAX;
+    for dr in -b..=b {
+        for dc in -b..=b {
+            let d2 = dr * dr + dc * dc;
+            if d2 < best2 && !free_at(trav, rows, cols, r + dr, c + dc) {
+                best2 = d2;
+            }
+        }
+    }
+    if best2 == isize::MAX {
+        return 0.0;
+    }
+    weight * (band as f32 + 1.0 - (best2 as f32).sqrt()).max(0.0)
 }
 
 /// What the discrete policy decided and why.
@@ -170,9 +208,21 @@ impl DiscretePolicy {
             };
             return dec;
         }
-        // Short-term goal: the lowest consistent, visible cell on the ring (step-1, step].
+        // Short-term goal: the lowest consistent, visible cell on the ring (step-1, step], goal
+        // distance plus clearance cost; consistency and re-planning read the distance alone.
         let k = p.step_cells.ceil() as isize;
-        let mut best: Option<(f32, isize, isize)> = None;
+        let cost = |r: isize, c: isize| {
+            clearance_cost(
+                trav,
+                rows,
+                cols,
+                r,
+                c,
+                p.clearance_band_cells,
+                p.clearance_weight,
+            )
+        };
+        let mut best: Option<(f32, f32, isize, isize)> = None;
         for dr in -k..=k {
             for dc in -k..=k {
                 let (r, c) = (ar + dr, ac + dc);
@@ -188,11 +238,13 @@ impl DiscretePolicy {
                 if !segment_clear(trav, rows, cols, pose.x, pose.y, cx, cy) {
                     continue;
                 }
-                if best.is_none_or(|b| v < b.0) {
-                    best = Some((v, r, c));
+                let score = v + cost(r, c);
+                if best.is_none_or(|b| score < b.0) {
+                    best = Some((score, v, r, c));
                 }
             }
         }
+        let best = best.map(|(_, v, r, c)| (v, r, c));
         // Nothing on the ring is usable (a pocket of marks and inflation around the agent)
         // but the goal is reachable: follow the field's steepest descent out instead of
         // turning on the spot until the goal times out.

@@ -406,3 +406,41 @@ fn continuous_command_slows_and_stops_near_goal() {
     assert_eq!(back.vx, 0.0);
     assert!(back.yaw_rate.abs() > 0.0 && back.yaw_rate.abs() <= 0.7);
 }
+
+/// A wall along the bottom rows, the goal far east in the agent's row: the short-term goal
+/// keeps to the agent's row without the clearance cost, and steers away from the wall with it.
+#[test]
+fn clearance_cost_steers_short_term_goals_off_walls() {
+    let (rows, cols) = (60usize, 100usize);
+    let trav: Vec<u8> = (0..rows * cols).map(|i| u8::from(i / cols > 20)).collect();
+    let mut fm = FastMarcher::new();
+    fm.solve(
+        &trav,
+        rows,
+        cols,
+        Sources::Cells(&[(22, 95)]),
+        &SolveOptions::default(),
+    )
+    .unwrap();
+    let pose = Pose2 {
+        x: 10.5,
+        y: 22.5,
+        heading: 0.0,
+    };
+    let stg_row = |weight: f32| {
+        let mut p = DiscretePolicy::new(DiscreteParams {
+            clearance_weight: weight,
+            ..DiscreteParams::default()
+        });
+        p.act(&fm, &trav, pose, false)
+            .stg
+            .expect("a short-term goal")
+            .0
+    };
+    assert_eq!(stg_row(0.0), 22, "straight at the goal without the cost");
+    assert!(
+        stg_row(1.0) >= 24,
+        "away from the wall with it: row {}",
+        stg_row(1.0)
+    );
+}

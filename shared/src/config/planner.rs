@@ -21,6 +21,11 @@ pub struct PlannerConfig {
     pub clearance_m: f32,
     /// Stop this close to an object goal.
     pub stop_radius_m: f32,
+    /// Lockstep short-term goals pay up to `clearance_cost_weight * band` extra cells of
+    /// distance near obstacles, falling to 0 this far from them (L3MVN's 9x9 band is 0.2 m at
+    /// 5 cm cells). 0 switches it off.
+    pub clearance_cost_band_m: f32,
+    pub clearance_cost_weight: f32,
     /// Velocity limits (trot); the stair gait limits are the Go1's own.
     pub max_vx: f32,
     pub max_vy: f32,
@@ -37,6 +42,8 @@ impl Default for PlannerConfig {
             robot_radius_m: 0.18,
             clearance_m: 0.05,
             stop_radius_m: 0.25,
+            clearance_cost_band_m: 0.2,
+            clearance_cost_weight: 1.0,
             max_vx: 0.6,
             max_vy: 0.3,
             max_yaw_rate: 1.2,
@@ -71,6 +78,18 @@ impl PlannerConfig {
             self.stop_radius_m as f64,
             0.05,
             2.0,
+        );
+        p.range(
+            "planner.clearance_cost_band_m",
+            self.clearance_cost_band_m as f64,
+            0.0,
+            1.0,
+        );
+        p.range(
+            "planner.clearance_cost_weight",
+            self.clearance_cost_weight as f64,
+            0.0,
+            10.0,
         );
         p.range("planner.max_vx", self.max_vx as f64, 0.0, 1.5);
         p.range("planner.max_vy", self.max_vy as f64, 0.0, 1.0);
