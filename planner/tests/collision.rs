@@ -87,36 +87,48 @@ fn escape_then_stuck_after_bounded_retries() {
 
 /// An agent pinned in open space (an obstacle the map never shows) keeps colliding in every
 /// direction it tries. Its marks must never close it in for good: the goal stays reachable
-/// and the nearby marks are forgotten when they would cut it off.
+/// and the nearby marks are forgotten when they would cut it off. Without the clearance cost
+/// (the marks alone) and with it (short-term goals then shun the marks, so it tries fewer
+/// forwards in the same steps).
 #[test]
 fn pinned_agent_is_never_walled_in_by_its_own_marks() {
     use mfnp_planner::navigate::{NavParams, Navigator};
-    let (rows, cols) = (120, 120);
-    let obstacle = vec![0u8; rows * cols];
-    let map = common::open_map(&obstacle, rows, cols);
-    let goal = common::goal_at(5.0, 3.0, 0.3);
-    let mut nav = Navigator::new(NavParams::default());
-    let (x, y) = (2.0, 3.0);
-    let mut yaw = 0.0f32;
-    let mut forwards = 0;
-    for step in 0..400 {
-        let out = nav.plan_discrete(&map, &goal, x, y, yaw);
-        assert!(
-            out.decision.distance_cells.is_finite(),
-            "step {step}: goal cut off by collision marks"
-        );
-        match out.action {
-            Action::TurnLeft => yaw += std::f32::consts::FRAC_PI_6,
-            Action::TurnRight => yaw -= std::f32::consts::FRAC_PI_6,
-            Action::MoveForward => forwards += 1, // the pose does not change: a collision
-            _ => {}
+    for (weight, min_collisions) in [(0.0, 20), (1.0, 10)] {
+        let (rows, cols) = (120, 120);
+        let obstacle = vec![0u8; rows * cols];
+        let map = common::open_map(&obstacle, rows, cols);
+        let goal = common::goal_at(5.0, 3.0, 0.3);
+        let mut params = NavParams::default();
+        params.discrete.clearance_weight = weight;
+        let mut nav = Navigator::new(params);
+        let (x, y) = (2.0, 3.0);
+        let mut yaw = 0.0f32;
+        let mut forwards = 0;
+        for step in 0..400 {
+            let out = nav.plan_discrete(&map, &goal, x, y, yaw);
+            assert!(
+                out.decision.distance_cells.is_finite(),
+                "weight {weight}, step {step}: goal cut off by collision marks"
+            );
+            match out.action {
+                Action::TurnLeft => yaw += std::f32::consts::FRAC_PI_6,
+                Action::TurnRight => yaw -= std::f32::consts::FRAC_PI_6,
+                Action::MoveForward => forwards += 1, // the pose does not change: a collision
+                _ => {}
+            }
         }
+        assert!(
+            nav.total_collisions() > min_collisions,
+            "weight {weight}: collisions {}",
+            nav.total_collisions()
+        );
+        assert!(
+            forwards > min_collisions,
+            "weight {weight}: forwards {forwards}"
+        );
+        assert!(
+            nav.forgotten_marks() > 0,
+            "weight {weight}: the marks did ring the agent"
+        );
     }
-    assert!(
-        nav.total_collisions() > 20,
-        "collisions {}",
-        nav.total_collisions()
-    );
-    assert!(forwards > 20);
-    assert!(nav.forgotten_marks() > 0, "the marks did ring the agent");
 }

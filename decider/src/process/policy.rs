@@ -580,3 +580,20 @@ impl Policy {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_unvisited_way_is_preferred_only_when_there_is_one() {
+        // Start floor only: no preference.
+        assert_eq!(unvisited_direction(&[0.0], 0.0), None);
+        // Came down from 2.9 m: prefer going further down.
+        assert_eq!(unvisited_direction(&[2.9, 0.0], 0.0), Some(Direction::Down));
+        // Came up from -2.9 m: prefer up.
+        assert_eq!(unvisited_direction(&[-2.9, 0.0], 0.0), Some(Direction::Up));
+        // Floors above and below seen: both ways are known.
+        assert_eq!(unvisited_direction(&[-2.9, 0.0, 2.9], 0.0), None);
+    }
+}
