@@ -39,7 +39,7 @@ impl Segmenter for GroundTruthSegmenter {
         }
         frame.confidence[..n].fill(255);
         self.noise.apply(
-            frame.header.seq,
+            noise_key(&frame.header),
             &truth.instance[..n],
             &mut frame.category[..n],
             &mut frame.confidence[..n],
@@ -49,5 +49,51 @@ impl Segmenter for GroundTruthSegmenter {
 
     fn name(&self) -> &'static str {
         "ground_truth"
+    }
+}
+
+/// What the noise of a frame is drawn from. In an episode: the episode and step, so an episode
+/// meets the same noise whichever policy runs it and however a set is split over graphs (the
+/// frame sequence runs on across the episodes of one graph). Otherwise the frame sequence.
+fn noise_key(h: &mfnp_shared::msg::FrameHeader) -> u64 {
+    let e = h.episode;
+    if e.episode_id != 0 {
+        (1 << 63) | ((e.episode_id as u64) << 32) | e.step as u64
+    } else {
+        h.seq
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::noise_key;
+    use mfnp_shared::msg::FrameHeader;
+
+    #[test]
+    fn episode_frames_draw_noise_by_episode_and_step_not_by_sequence() {
+        let mut a = FrameHeader::default();
+        a.episode.episode_id = 7;
+        a.episode.step = 12;
+        a.seq = 100;
+        let mut b = a;
+        b.seq = 5_000;
+        assert_eq!(
+            noise_key(&a),
+            noise_key(&b),
+            "same episode step, another graph"
+        );
+        let mut c = a;
+        c.episode.step = 13;
+        assert_ne!(noise_key(&a), noise_key(&c));
+        let mut d = a;
+        d.episode.episode_id = 8;
+        assert_ne!(noise_key(&a), noise_key(&d));
+        let mut live = a;
+        live.episode.episode_id = 0;
+        assert_eq!(
+            noise_key(&live),
+            100,
+            "outside episodes: the frame sequence"
+        );
     }
 }
