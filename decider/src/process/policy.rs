@@ -310,13 +310,13 @@ impl Policy {
         let region = stair_region(&inp.map, self.cfg.min_points, inp.agent, inp.floor, prefer);
         match floor_goal {
             FloorGoal::StairEntrance(p) => {
-                // At the foot of the flight: head up it (the state machine follows once the
-                // robot reports being on the stairs).
+                // At the flight's entrance (its foot going up, its head going down): walk along
+                // it (the state machine follows once the robot reports being on the stairs).
                 if p.dist(inp.agent) < ENTRANCE_REACHED_M {
                     self.at_entrance = true;
                 }
                 if self.at_entrance && region.is_some() {
-                    // At the foot of the flight the map shows the most of it: keep its axis.
+                    // At the entrance the map shows the most of the flight: keep its axis.
                     self.flight = region.map(|r| (r.entrance, r.far_end));
                 }
                 let (kind, point) = match (self.at_entrance, region) {
