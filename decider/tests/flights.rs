@@ -62,6 +62,11 @@ fn rising_from(foot: usize) -> impl Fn(usize) -> f32 {
     move |c| 0.6 * (c as f32 - foot as f32) * RES
 }
 
+/// A flight falling 0.6 m per metre westwards from its head at column `head` (0 there).
+fn falling_from(head: usize) -> impl Fn(usize) -> f32 {
+    move |c| -0.6 * (head as f32 - c as f32) * RES
+}
+
 #[test]
 fn flight_seen_from_below_half_way_is_entered_at_its_foot() {
     // Only the lower 1.4 m of a 1.4 m wide flight rising east is seen: the stair cells form a
@@ -87,7 +92,7 @@ fn flight_seen_from_above_is_entered_at_its_head_and_goes_down() {
     // this floor. The agent stands beyond the foot end, where the old guess went.
     let mut m = Map::new();
     m.explored();
-    m.flight((20, 44), (10, 60), |c| -0.6 * (60 - c) as f32 * RES);
+    m.flight((20, 44), (10, 60), falling_from(60));
     let agent = Point2::new(x_of(5), x_of(32));
     let r = stair_region(&m.window(6), 2, agent, 0, None).expect("a flight");
     assert_eq!(r.direction, Direction::Down);
@@ -101,7 +106,7 @@ fn stairwell_flights_side_by_side_come_apart_and_the_unvisited_way_is_taken() {
     // flight down (rows 30..50) falls west from its head at column 60.
     let mut m = Map::new();
     m.flight((10, 30), (10, 60), rising_from(10));
-    m.flight((30, 50), (10, 60), |c| -0.6 * (60 - c) as f32 * RES);
+    m.flight((30, 50), (10, 60), falling_from(60));
     let agent = Point2::new(x_of(40), x_of(70));
     let down = stair_region(&m.window(6), 2, agent, 1, Some(Direction::Down)).expect("down");
     assert_eq!(down.direction, Direction::Down);

@@ -36,6 +36,11 @@ pub struct PolicyConfig {
     /// Half size of the square around a candidate whose objects and explored share are read
     /// (L3MVN's 80 x 80 cells = 4 m).
     pub surroundings_half: usize,
+    /// The agent is at a stair entrance within this distance of it: the entrance radius plus
+    /// the planner's stop radius (it counts a goal reached that far outside the goal disc and
+    /// then only turns) plus 0.1 m. A tighter test left agents turning at the entrance until the
+    /// floor change timed out.
+    pub entrance_reached_m: f32,
 }
 
 impl PolicyConfig {
@@ -90,6 +95,7 @@ impl PolicyConfig {
             object_radius_m: 0.5,
             explore_radius_m: 0.4,
             surroundings_half: 40,
+            entrance_reached_m: ENTRANCE_RADIUS_M + cfg.planner.stop_radius_m + 0.1,
         }
     }
 }
@@ -160,10 +166,6 @@ pub struct Policy {
 
 /// Radius of the stair entrance goal, metres.
 const ENTRANCE_RADIUS_M: f32 = 0.3;
-/// The agent is at the entrance within this distance of it. The planner counts a goal reached up
-/// to its stop radius (0.25 m) outside the goal disc, and then only turns: a tighter test here
-/// would leave the agent turning at the entrance until the floor change times out.
-const ENTRANCE_REACHED_M: f32 = ENTRANCE_RADIUS_M + 0.25 + 0.1;
 
 /// The way to floors not visited yet, when only one way is new: down if every other floor
 /// visited is above this one, up if every one is below.
@@ -312,7 +314,7 @@ impl Policy {
             FloorGoal::StairEntrance(p) => {
                 // At the flight's entrance (its foot going up, its head going down): walk along
                 // it (the state machine follows once the robot reports being on the stairs).
-                if p.dist(inp.agent) < ENTRANCE_REACHED_M {
+                if p.dist(inp.agent) < self.cfg.entrance_reached_m {
                     self.at_entrance = true;
                 }
                 if self.at_entrance && region.is_some() {
