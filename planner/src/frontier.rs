@@ -1,6 +1,9 @@
 //! Frontier candidates scored S = B - alpha * D (MFNP).
 //!
 //! Frontier = explored cells with an unexplored 4-neighbour, minus the inflated obstacles.
+//! Unexplored holes of at most `max_hole_cells` cells enclosed by explored ones count as
+//! explored: depth samples thin out with range and leave single unseen cells in a room that was
+//! seen (L3MVN closes the explored mask with a 5x5 kernel for the same reason).
 //! 8-connected components smaller than `min_size` are dropped; every component (including the
 //! first one labelled) is a candidate. Its representative point is the component cell nearest
 //! to the component centroid, so it always lies on the frontier (a curved frontier's centroid
@@ -26,6 +29,8 @@ pub struct FrontierParams {
     pub cell_size_m: f32,
     /// Keep at most this many candidates (0 = all).
     pub max_candidates: usize,
+    /// Enclosed unexplored holes up to this many cells are no frontier (0 = keep every hole).
+    pub max_hole_cells: usize,
 }
 
 impl Default for FrontierParams {
@@ -37,6 +42,7 @@ impl Default for FrontierParams {
             alpha: 2.0,
             cell_size_m: crate::CELL_SIZE_M,
             max_candidates: 0,
+            max_hole_cells: 16,
         }
     }
 }
@@ -68,6 +74,8 @@ pub struct FrontierResult {
     pub components: usize,
     pub dropped_small: usize,
     pub dropped_unreachable: usize,
+    /// Enclosed unexplored holes treated as explored.
+    pub filled_holes: usize,
 }
 
 /// Buffers reused across calls (no allocation per call once warmed up).
@@ -83,7 +91,13 @@ pub struct FrontierScratch {
     pub labels: Vec<u32>,
     stack: Vec<u32>,
     members: Vec<u32>,
+    /// Per cell: 0 not visited, HOLE_OPEN part of a large or open unexplored region,
+    /// HOLE_FILLED part of a small enclosed hole.
+    holes: Vec<u8>,
 }
+
+const HOLE_OPEN: u8 = 1;
+const HOLE_FILLED: u8 = 2;
 
 /// Bad input to `frontier_candidates`.
 #[derive(Debug, Clone, PartialEq)]
@@ -141,6 +155,8 @@ pub fn frontier_candidates(
         &mut s.blocked,
     )?;
 
+    let filled_holes = mark_small_holes(explored, rows, cols, thr, params.max_hole_cells, s);
+
     // Frontier: explored, not inflated obstacle, with an unexplored 4-neighbour in the map.
     s.frontier.clear();
     s.frontier.resize(n, 0);
@@ -151,7 +167,7 @@ pub fn frontier_candidates(
             if explored[i] <= thr || s.blocked[i] != 0 {
                 continue;
             }
-            let unexplored = |j: usize| explored[j] <= thr;
+            let unexplored = |j: usize| explored[j] <= thr && s.holes[j] != HOLE_FILLED;
             let edge = (c > 0 && unexplored(i - 1))
                 || (c + 1 < cols && unexplored(i + 1))
                 || (r > 0 && unexplored(i - cols))
@@ -184,6 +200,7 @@ pub fn frontier_candidates(
 
     let mut result = FrontierResult {
         frontier_cells,
+        filled_holes,
         ..Default::default()
     };
     s.labels.clear();
@@ -247,6 +264,73 @@ pub fn frontier_candidates(
         result.candidates.truncate(params.max_candidates);
     }
     Ok(result)
+}
+
+/// Marks in `s.holes` the 4-connected unexplored regions of at most `max` cells that touch
+/// neither the map border nor a larger region; returns how many there are. Each fill stops after
+/// `max + 1` cells or on meeting a region already found large, so the whole pass is O(cells).
+fn mark_small_holes(
+    explored: &[u8],
+    rows: usize,
+    cols: usize,
+    thr: u8,
+    max: usize,
+    s: &mut FrontierScratch,
+) -> usize {
+    let n = rows * cols;
+    s.holes.clear();
+    s.holes.resize(n, 0);
+    if max == 0 {
+        return 0;
+    }
+    let mut count = 0;
+    for start in 0..n {
+        if explored[start] > thr || s.holes[start] != 0 {
+            continue;
+        }
+        s.members.clear();
+        s.stack.clear();
+        s.stack.push(start as u32);
+        // Visited cells of this fill are marked FILLED until it turns out open.
+        s.holes[start] = HOLE_FILLED;
+        let mut open = false;
+        while let Some(i) = s.stack.pop() {
+            s.members.push(i);
+            if s.members.len() > max {
+                open = true;
+                break;
+            }
+            let (r, c) = (i as usize / cols, i as usize % cols);
+            if r == 0 || c == 0 || r + 1 == rows || c + 1 == cols {
+                open = true;
+                break;
+            }
+            for j in [i as usize - 1, i as usize + 1, i as usize - cols, i as usize + cols] {
+                if explored[j] > thr {
+                    continue;
+                }
+                match s.holes[j] {
+                    0 => {
+                        s.holes[j] = HOLE_FILLED;
+                        s.stack.push(j as u32);
+                    }
+                    HOLE_OPEN => open = true,
+                    _ => {}
+                }
+            }
+            if open {
+                break;
+            }
+        }
+        if open {
+            for &m in s.members.iter().chain(&s.stack) {
+                s.holes[m as usize] = HOLE_OPEN;
+            }
+        } else {
+            count += 1;
+        }
+    }
+    count
 }
 
 /// Flood-fill one 8-connected frontier component into `s.members`.

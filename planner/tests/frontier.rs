@@ -117,3 +117,62 @@ fn thresholds_and_bad_input() {
     assert!(frontier_candidates(&obstacle[..10], &explored, N, N, (20, 20), &p, &mut s).is_err());
     assert!(frontier_candidates(&obstacle, &explored, N, N, (40, 0), &p, &mut s).is_err());
 }
+
+/// An explored room (no walls) with one-cell holes scattered in it, a 2x2 hole, and a 6x6 hole.
+fn room_with_holes() -> (Vec<u8>, Vec<u8>) {
+    let obstacle = vec![0u8; N * N];
+    let mut explored = vec![0u8; N * N];
+    for r in 2..38 {
+        for c in 2..38 {
+            explored[r * N + c] = 200;
+        }
+    }
+    for (r, c) in [(8, 8), (8, 11), (10, 9), (12, 12), (9, 13)] {
+        explored[r * N + c] = 0;
+    }
+    for r in 30..32 {
+        for c in 8..10 {
+            explored[r * N + c] = 0;
+        }
+    }
+    for r in 20..26 {
+        for c in 24..30 {
+            explored[r * N + c] = 0;
+        }
+    }
+    (obstacle, explored)
+}
+
+#[test]
+fn small_enclosed_holes_are_no_frontier() {
+    let (obstacle, explored) = room_with_holes();
+    let mut s = FrontierScratch::default();
+    let params = FrontierParams {
+        obstacle_radius: 1,
+        min_size: 3,
+        ..Default::default()
+    };
+    let res = frontier_candidates(&obstacle, &explored, N, N, (4, 4), &params, &mut s).unwrap();
+    assert_eq!(res.filled_holes, 6, "five single cells and the 2x2 hole");
+    // Left: the room's outer edge and the 6x6 hole's rim.
+    assert_eq!(res.candidates.len(), 2, "{:?}", res.candidates);
+    let hole_rim = res
+        .candidates
+        .iter()
+        .find(|c| (19..=26).contains(&c.row) && (23..=30).contains(&c.col))
+        .expect("the 6x6 hole stays a frontier");
+    assert_eq!(hole_rim.size_cells, 24, "4 sides of 6 cells");
+    for (r, c) in [(8, 8), (8, 7), (31, 10), (29, 8)] {
+        assert_eq!(s.frontier[r * N + c], 0, "({r}, {c}) borders a filled hole");
+    }
+
+    // Switched off, the scattered cells come back as frontier.
+    let keep = FrontierParams {
+        max_hole_cells: 0,
+        ..params
+    };
+    let res = frontier_candidates(&obstacle, &explored, N, N, (4, 4), &keep, &mut s).unwrap();
+    assert_eq!(res.filled_holes, 0);
+    assert!(res.candidates.len() > 2, "{:?}", res.candidates);
+    assert_eq!(s.frontier[8 * N + 7], 1);
+}
