@@ -170,6 +170,29 @@ impl InterFloor {
         self.events.push(InterFloorEvent { step, kind });
     }
 
+    /// The flight being walked to, as mapped now: replaces the region of the floor change under
+    /// way when it is the same flight (same direction, entrance within `same_within_m`) and the
+    /// robot has not entered it yet. The flight was chosen when part of it was seen; the closer
+    /// the robot gets, the better the map knows where its entry end is. Returns whether it did.
+    pub fn refine_region(&mut self, region: StairRegion, same_within_m: f32) -> bool {
+        let FloorState::GoingToStairs {
+            region: ref mut current,
+            ..
+        } = self.state
+        else {
+            return false;
+        };
+        let finite = region.entrance.is_finite() && region.far_end.is_finite();
+        if !finite
+            || region.direction != current.direction
+            || region.entrance.dist(current.entrance) > same_within_m
+        {
+            return false;
+        }
+        *current = region;
+        true
+    }
+
     /// The stair policy decided to change floor using `region`. Returns false (and emits
     /// `Refused`) when not exploring, in a cool-down, or the region is not finite.
     pub fn request_floor_change(&mut self, step: u32, floor: i32, region: StairRegion) -> bool {

@@ -11,8 +11,10 @@
 //! * [`candidates`]: frontier choice, >90 % exclusion, repeated-selection detection.
 //! * [`target`]: target evidence + VLM double-check fusion.
 //! * [`prior`]: the hand-written object co-occurrence prior (not an LLM).
+//! * [`floor_prior`]: the hand-written floor prior: a target's usual floor, the current one's kind.
 
 pub mod candidates;
+pub mod floor_prior;
 pub mod geom;
 pub mod growth;
 pub mod inter_floor;

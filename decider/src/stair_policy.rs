@@ -89,6 +89,11 @@ pub struct StairPolicyConfig {
     pub episode_steps: u32,
     /// No floor change while `t < no_change_first`.
     pub no_change_first: u32,
+    /// ... unless P_LLM is at least `sure_p` (and the LLM term is on): then the window opens at
+    /// `sure_first`. An answer that sure (or a prior that knows the target's floor is another
+    /// one) need not wait for the floor to be half explored.
+    pub sure_p: f32,
+    pub sure_first: u32,
     /// No floor change while `t >= T - no_change_last`.
     pub no_change_last: u32,
     /// w1..w4: time, objects, stagnation (1 - E_t), LLM.
@@ -108,6 +113,8 @@ impl Default for StairPolicyConfig {
         Self {
             episode_steps: 500,
             no_change_first: 150,
+            sure_p: 0.8,
+            sure_first: 50,
             no_change_last: 200,
             weights: [0.25; 4],
             threshold: 0.6,
@@ -189,7 +196,17 @@ fn unit(x: f32) -> f32 {
 impl StairPolicyConfig {
     /// True when the step lies in the window where a floor change may happen.
     pub fn in_window(&self, step: u32) -> Gate {
-        if step < self.no_change_first {
+        self.in_window_with(step, None)
+    }
+
+    /// [`Self::in_window`] given P_LLM (`None`: the LLM term is off).
+    pub fn in_window_with(&self, step: u32, p_llm: Option<f32>) -> Gate {
+        let first = if p_llm.is_some_and(|p| p >= self.sure_p) {
+            self.sure_first.min(self.no_change_first)
+        } else {
+            self.no_change_first
+        };
+        if step < first {
             Gate::TooEarly
         } else if step >= self.episode_steps.saturating_sub(self.no_change_last) {
             Gate::TooLate
@@ -246,7 +263,8 @@ impl StairPolicyConfig {
         } else if !inp.enabled {
             Gate::CoolDown
         } else {
-            self.in_window(inp.step)
+            let llm_on = self.terms.llm && self.weights[3] > 0.0;
+            self.in_window_with(inp.step, llm_on.then_some(p_llm))
         };
         // A threshold of NaN never fires.
         let change_floor = gate == Gate::Open && wsum > 0.0 && n >= self.threshold;

@@ -2,7 +2,7 @@
 //! entrance, and whether it goes up or down, seen from either floor.
 
 use mfnp_decider::inter_floor::Direction;
-use mfnp_decider::process::map_features::{stair_region, MapWindow};
+use mfnp_decider::process::map_features::{stair_region, MapWindow, Way};
 use mfnp_decider::Point2;
 use mfnp_shared::category::STAIRS;
 use mfnp_shared::msg::{stair_height_code, CH_TAG_STAIR_HEIGHT};
@@ -75,7 +75,7 @@ fn flight_seen_from_below_half_way_is_entered_at_its_foot() {
     m.explored();
     m.flight((20, 48), (30, 58), rising_from(30));
     let agent = Point2::new(x_of(70), x_of(34));
-    let r = stair_region(&m.window(6), 2, agent, 0, None).expect("a flight");
+    let r = stair_region(&m.window(6), 2, agent, 0, Way::Any).expect("a flight");
     assert_eq!(r.direction, Direction::Up);
     assert!(r.entrance.x < x_of(30), "entrance {:?}", r.entrance);
     assert!(
@@ -94,7 +94,7 @@ fn flight_seen_from_above_is_entered_at_its_head_and_goes_down() {
     m.explored();
     m.flight((20, 44), (10, 60), falling_from(60));
     let agent = Point2::new(x_of(5), x_of(32));
-    let r = stair_region(&m.window(6), 2, agent, 0, None).expect("a flight");
+    let r = stair_region(&m.window(6), 2, agent, 0, Way::Any).expect("a flight");
     assert_eq!(r.direction, Direction::Down);
     assert!(r.entrance.x > x_of(60), "entrance {:?}", r.entrance);
     assert!(r.far_end.x < x_of(10), "far end {:?}", r.far_end);
@@ -108,14 +108,27 @@ fn stairwell_flights_side_by_side_come_apart_and_the_unvisited_way_is_taken() {
     m.flight((10, 30), (10, 60), rising_from(10));
     m.flight((30, 50), (10, 60), falling_from(60));
     let agent = Point2::new(x_of(40), x_of(70));
-    let down = stair_region(&m.window(6), 2, agent, 1, Some(Direction::Down)).expect("down");
+    let down = stair_region(&m.window(6), 2, agent, 1, Way::Rather(Direction::Down)).expect("down");
     assert_eq!(down.direction, Direction::Down);
     assert!(down.entrance.x > x_of(60), "{:?}", down.entrance);
     assert!(down.entrance.y > x_of(30), "{:?}", down.entrance);
-    let up = stair_region(&m.window(6), 2, agent, 1, Some(Direction::Up)).expect("up");
+    let up = stair_region(&m.window(6), 2, agent, 1, Way::Rather(Direction::Up)).expect("up");
     assert_eq!(up.direction, Direction::Up);
     assert!(up.entrance.x < x_of(10), "{:?}", up.entrance);
     assert!(up.entrance.y < x_of(30), "{:?}", up.entrance);
+}
+
+#[test]
+fn only_one_way_refuses_a_flight_the_other_way() {
+    let mut m = Map::new();
+    m.flight((10, 30), (10, 60), rising_from(10));
+    let agent = Point2::new(x_of(40), x_of(40));
+    let w = m.window(6);
+    assert!(stair_region(&w, 2, agent, 1, Way::Only(Direction::Down)).is_none());
+    let rather = stair_region(&w, 2, agent, 1, Way::Rather(Direction::Down)).expect("any");
+    assert_eq!(rather.direction, Direction::Up);
+    let only = stair_region(&w, 2, agent, 1, Way::Only(Direction::Up)).expect("up");
+    assert_eq!(only.direction, Direction::Up);
 }
 
 #[test]
@@ -126,7 +139,7 @@ fn without_heights_the_old_guess_stands() {
     m.explored();
     m.flight((20, 40), (10, 60), rising_from(10));
     let agent = Point2::new(x_of(5), x_of(30));
-    let r = stair_region(&m.window(5), 2, agent, 0, None).expect("a flight");
+    let r = stair_region(&m.window(5), 2, agent, 0, Way::Any).expect("a flight");
     assert_eq!(r.direction, Direction::Up);
     assert!(
         r.entrance.x < x_of(10) || r.entrance.x > x_of(60),
@@ -143,10 +156,10 @@ fn measured_direction_overrides_the_floor_guess_and_level_cells_do_not() {
     let agent = Point2::new(x_of(5), x_of(30));
     let mut rising = Map::new();
     rising.flight((20, 40), (10, 60), rising_from(10));
-    let r = stair_region(&rising.window(6), 2, agent, 1, None).expect("a flight");
+    let r = stair_region(&rising.window(6), 2, agent, 1, Way::Any).expect("a flight");
     assert_eq!(r.direction, Direction::Up);
     let mut level = Map::new();
     level.flight((20, 40), (10, 60), |_| 0.05);
-    let r = stair_region(&level.window(6), 2, agent, 1, None).expect("the fallback region");
+    let r = stair_region(&level.window(6), 2, agent, 1, Way::Any).expect("the fallback region");
     assert_eq!(r.direction, Direction::Down);
 }

@@ -24,15 +24,23 @@ fn inputs(step: u32) -> StairInputs {
     }
 }
 
+/// Inputs with P_LLM below the sure level, so the ordinary window applies.
+fn unsure(step: u32) -> StairInputs {
+    StairInputs {
+        p_llm: 0.7,
+        ..inputs(step)
+    }
+}
+
 #[test]
 fn gating_windows() {
     let c = StairPolicyConfig::default();
-    assert_eq!(c.evaluate(&inputs(149)).gate, Gate::TooEarly);
-    assert!(!c.evaluate(&inputs(149)).change_floor);
-    assert!(c.evaluate(&inputs(150)).change_floor);
-    assert!(c.evaluate(&inputs(299)).change_floor);
-    assert_eq!(c.evaluate(&inputs(300)).gate, Gate::TooLate);
-    assert!(!c.evaluate(&inputs(300)).change_floor);
+    assert_eq!(c.evaluate(&unsure(149)).gate, Gate::TooEarly);
+    assert!(!c.evaluate(&unsure(149)).change_floor);
+    assert!(c.evaluate(&unsure(150)).change_floor);
+    assert!(c.evaluate(&unsure(299)).change_floor);
+    assert_eq!(c.evaluate(&unsure(300)).gate, Gate::TooLate);
+    assert!(!c.evaluate(&unsure(300)).change_floor);
     let mut i = inputs(200);
     i.stairs_mapped = false;
     assert_eq!(c.evaluate(&i).gate, Gate::NoStairs);
@@ -47,6 +55,31 @@ fn gating_windows() {
         ..c
     };
     assert!(c2.evaluate(&inputs(10)).change_floor);
+}
+
+#[test]
+fn a_sure_p_opens_the_window_early_unless_the_llm_term_is_off() {
+    let c = StairPolicyConfig::default();
+    assert_eq!(c.sure_first, 50);
+    assert_eq!(c.evaluate(&inputs(49)).gate, Gate::TooEarly);
+    assert!(c.evaluate(&inputs(50)).change_floor, "P = 1.0 >= sure_p");
+    assert_eq!(c.evaluate(&unsure(50)).gate, Gate::TooEarly);
+    // The end of the window does not move.
+    assert_eq!(c.evaluate(&inputs(300)).gate, Gate::TooLate);
+    // Ablated LLM term: P says nothing, about the window either.
+    let no_llm = StairPolicyConfig {
+        terms: TermSwitches {
+            llm: false,
+            ..TermSwitches::default()
+        },
+        ..c.clone()
+    };
+    assert_eq!(no_llm.evaluate(&inputs(50)).gate, Gate::TooEarly);
+    let zero_w = StairPolicyConfig {
+        weights: [0.25, 0.25, 0.25, 0.0],
+        ..c
+    };
+    assert_eq!(zero_w.evaluate(&inputs(50)).gate, Gate::TooEarly);
 }
 
 #[test]

@@ -305,7 +305,12 @@ fn mark_small_holes(
                 open = true;
                 break;
             }
-            for j in [i as usize - 1, i as usize + 1, i as usize - cols, i as usize + cols] {
+            for j in [
+                i as usize - 1,
+                i as usize + 1,
+                i as usize - cols,
+                i as usize + cols,
+            ] {
                 if explored[j] > thr {
                     continue;
                 }

@@ -225,6 +225,18 @@ impl Navigator {
         {
             return false;
         }
+        if !self
+            .goal_mask
+            .iter()
+            .zip(&self.trav)
+            .any(|(&g, &t)| g != 0 && t != 0)
+        {
+            // Every goal cell is blocked (a stair entrance placed on the flight, a point in an
+            // inflated wall): approach the free cells nearest to it instead of turning on the
+            // spot with no distance field.
+            let found = nearest_free(&mut self.goal_mask, &self.trav, map, goal.x, goal.y);
+            tracing::debug!(found, "goal blocked; heading for the nearest free cells");
+        }
         // The local policies only read cells nearer the goal than the agent (the ring ahead and
         // the descent path): the front can stop once the agent's cell is final.
         let opts = SolveOptions {
@@ -424,6 +436,52 @@ impl Navigator {
             m.cells.insert(key, ());
         }
     }
+}
+
+/// Free cells this far from a blocked goal still stand in for it, metres.
+const BLOCKED_GOAL_REACH_M: f32 = 1.0;
+
+/// Replaces `mask` by the traversible cells within [`BLOCKED_GOAL_REACH_M`] of world (x, y) that
+/// are nearest to it (within one cell of the nearest); returns how many. Leaves `mask` alone
+/// when there are none.
+fn nearest_free(mask: &mut [u8], trav: &[u8], map: &MapView, x: f32, y: f32) -> usize {
+    let (cx, cy) = map.to_cells(x, y);
+    let rc = BLOCKED_GOAL_REACH_M / map.resolution_m;
+    let (r0, r1) = (
+        (cy - rc).floor().max(0.0) as usize,
+        ((cy + rc).ceil().max(0.0) as usize).min(map.rows),
+    );
+    let (c0, c1) = (
+        (cx - rc).floor().max(0.0) as usize,
+        ((cx + rc).ceil().max(0.0) as usize).min(map.cols),
+    );
+    let d2 = |r: usize, c: usize| {
+        let (dx, dy) = (c as f32 + 0.5 - cx, r as f32 + 0.5 - cy);
+        dx * dx + dy * dy
+    };
+    let mut best = f32::INFINITY;
+    for r in r0..r1 {
+        for c in c0..c1 {
+            if trav[r * map.cols + c] != 0 && d2(r, c) <= rc * rc {
+                best = best.min(d2(r, c));
+            }
+        }
+    }
+    if !best.is_finite() {
+        return 0;
+    }
+    let limit = (best.sqrt() + 1.0).powi(2);
+    mask.fill(0);
+    let mut n = 0;
+    for r in r0..r1 {
+        for c in c0..c1 {
+            if trav[r * map.cols + c] != 0 && d2(r, c) <= limit {
+                mask[r * map.cols + c] = 1;
+                n += 1;
+            }
+        }
+    }
+    n
 }
 
 /// Sets the cells within `radius` of world (x, y); returns how many are inside the map.

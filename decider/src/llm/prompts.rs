@@ -5,6 +5,7 @@ use mfnp_shared::category;
 
 use super::query::{ImageData, Query};
 use crate::candidates::Candidate;
+use crate::stair_policy::CategorySet;
 
 pub const SYSTEM: &str = "You are the navigation decider of a quadruped robot searching a \
 multi-floor building for an object. Answer only with the requested JSON.";
@@ -17,6 +18,8 @@ pub struct FloorContext {
     pub episode_steps: u32,
     pub objects_seen: u32,
     pub objects_total: u32,
+    /// Which object categories were seen on this floor (the kind of floor they suggest matters).
+    pub seen: CategorySet,
     /// E_t in [0, 1].
     pub explored_growth: f32,
     pub dt: u32,
@@ -24,12 +27,22 @@ pub struct FloorContext {
 
 /// "Should the robot search another floor now?" -> P_LLM.
 pub fn floor_query(c: &FloorContext) -> Query {
+    let names: Vec<&str> = (0..category::NUM_OBJECTS as u8)
+        .map(|k| category::OBJECT_BASE + k)
+        .filter(|&id| c.seen.contains(id))
+        .map(category::name)
+        .collect();
+    let list = if names.is_empty() {
+        "nothing recognised yet".to_owned()
+    } else {
+        names.join(", ")
+    };
     let p = format!(
         "The robot looks for a {target}. It has at most {t_max} steps and is at step {t}. \
-On this floor it has found {seen} of the {total} object types expected in the building, and \
-the explored area grew by {grow:.0}% in the last {dt} steps. The {target} has not been found \
-on this floor. Stairs to another floor are known. Should the robot search another floor now? \
-Answer yes or no.",
+On this floor it has found {seen} of the {total} object types expected in the building \
+({list}), and the explored area grew by {grow:.0}% in the last {dt} steps. The {target} has \
+not been found on this floor. Stairs to another floor are known. Should the robot search \
+another floor now? Answer yes or no.",
         target = category::name(c.target),
         t_max = c.episode_steps,
         t = c.step,

@@ -72,31 +72,80 @@ pub fn target_cells(
     best.map(|(_, p)| (n, p))
 }
 
+/// Which flights the policy will take.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Way {
+    Any,
+    /// One going this way if mapped, else any.
+    Rather(Direction),
+    /// Only one going this way.
+    Only(Direction),
+}
+
+impl Way {
+    fn allows(self, d: Direction) -> bool {
+        !matches!(self, Way::Only(w) if w != d)
+    }
+}
+
+/// The flights in the window, each with its entry and direction read off the stair heights;
+/// `None` when the map has no stair channel or no height channel.
+pub(super) fn mapped_flights(w: &MapWindow, min_points: u8) -> Option<Vec<flights::Flight>> {
+    let plane = w.plane(w.channel_of(category::STAIRS)?);
+    let heights = w
+        .channel_of(CH_TAG_STAIR_HEIGHT)
+        .map(|ch| w.plane(ch))
+        .filter(|h| h.len() == plane.len())?;
+    let found = flights::flights(w, plane, heights, min_points);
+    tracing::trace!(?found, "flights");
+    Some(found)
+}
+
 /// The flight to take, as mapped. With the stair height channel the stair cells are split into
 /// flights and each one's entry (the end level with this floor) and direction are read off the
-/// heights (`flights`); among them one going `prefer`, else the nearest, is taken. Without
-/// heights, or when no flight's ends are told apart, `axis_region` guesses from the floor around
-/// the ends.
+/// heights ([`mapped_flights`]); among those `way` allows, one going its way, else
+/// the nearest, is taken. Without heights, or when no flight's ends are told apart,
+/// `axis_region` guesses from the floor around the ends.
 pub fn stair_region(
     w: &MapWindow,
     min_points: u8,
     agent: Point2,
     floor: i32,
-    prefer: Option<Direction>,
+    way: Way,
+) -> Option<StairRegion> {
+    let found = mapped_flights(w, min_points);
+    region_among(w, found.as_deref(), min_points, agent, floor, way)
+}
+
+/// [`stair_region`] among flights already found.
+pub(super) fn region_among(
+    w: &MapWindow,
+    found: Option<&[flights::Flight]>,
+    min_points: u8,
+    agent: Point2,
+    floor: i32,
+    way: Way,
 ) -> Option<StairRegion> {
     let plane = w.plane(w.channel_of(category::STAIRS)?);
-    let heights = w
-        .channel_of(CH_TAG_STAIR_HEIGHT)
-        .map(|ch| w.plane(ch))
-        .filter(|h| h.len() == plane.len());
-    if let Some(heights) = heights {
-        let found = flights::flights(w, plane, heights, min_points);
-        tracing::trace!(?found, "flights");
-        if let Some(f) = flights::choose(&found, agent, prefer) {
+    if let Some(found) = found {
+        let allowed: Vec<flights::Flight> = found
+            .iter()
+            .copied()
+            .filter(|f| way.allows(f.direction))
+            .collect();
+        let prefer = match way {
+            Way::Any => None,
+            Way::Rather(d) | Way::Only(d) => Some(d),
+        };
+        if let Some(f) = flights::choose(&allowed, agent, prefer) {
             return Some(region_of(&f.axis, f.entry_sign, f.direction));
         }
+        if !found.is_empty() {
+            // Flights are mapped, just none this way.
+            return None;
+        }
     }
-    axis_region(w, plane, min_points, agent, floor)
+    axis_region(w, plane, min_points, agent, floor).filter(|r| way.allows(r.direction))
 }
 
 /// Entrance 0.35 m outside the entry end along the axis (a flight cannot be stepped onto from its

@@ -164,12 +164,13 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
         if let Some(w) = &llm_floor {
             if step % FLOOR_QUERY_EVERY == 0 && s.stairs_cells > 0 {
                 pending_floor_query = epoch_state;
-                let seen = s.category_cells.iter().skip(10).filter(|&&n| n > 0).count() as u32;
+                let seen = policy::seen_on_floor(&s);
                 let ctx = prompts::FloorContext {
                     target,
                     step,
                     episode_steps: cfg.task.max_steps,
-                    objects_seen: seen,
+                    objects_seen: seen.len(),
+                    seen,
                     objects_total: mfnp_shared::category::NUM_OBJECTS as u32,
                     explored_growth: s.explored_growth,
                     dt: s.growth_window,

@@ -11,7 +11,9 @@ use mfnp_shared::msg::{
     GOAL_STAIRS_TRAVERSE,
 };
 
-use super::map_features::{stair_region, surroundings, target_cells, MapWindow};
+use super::map_features::{
+    mapped_flights, region_among, surroundings, target_cells, MapWindow, Way,
+};
 use crate::candidates::{Candidate, CandidateSelector, LlmPick, Selection, SelectorConfig};
 use crate::inter_floor::{
     Direction, FloorGoal, FloorObservation, FloorState, InterFloor, InterFloorConfig,
@@ -50,6 +52,8 @@ impl PolicyConfig {
         let stair = StairPolicyConfig {
             episode_steps: cfg.task.max_steps,
             no_change_first: s.min_step,
+            sure_p: s.sure_p,
+            sure_first: s.sure_min_step,
             no_change_last: s.margin_end,
             weights: [s.w_time, s.w_objects, s.w_explored, s.w_llm],
             threshold: s.threshold,
@@ -166,6 +170,22 @@ pub struct Policy {
 
 /// Radius of the stair entrance goal, metres.
 const ENTRANCE_RADIUS_M: f32 = 0.3;
+/// A flight mapped now is the one being walked to if its entrance moved less than this.
+const REFINE_WITHIN_M: f32 = 1.5;
+
+/// The object categories the mapper has seen on the current floor.
+pub fn seen_on_floor(summary: &MapSummary) -> CategorySet {
+    CategorySet::from_ids(
+        (0..category::NUM_OBJECTS as u8)
+            .map(|k| category::OBJECT_BASE + k)
+            .filter(|&id| {
+                summary
+                    .category_cells
+                    .get(id as usize)
+                    .is_some_and(|&n| n > 0)
+            }),
+    )
+}
 
 /// The way to floors not visited yet, when only one way is new: down if every other floor
 /// visited is above this one, up if every one is below.
@@ -308,10 +328,41 @@ impl Policy {
         {
             self.visited_z.push(inp.floor_z);
         }
-        let prefer = unvisited_direction(&self.visited_z, inp.floor_z);
-        let region = stair_region(&inp.map, self.cfg.min_points, inp.agent, inp.floor, prefer);
+        let seen = seen_on_floor(inp.summary);
+        let found = mapped_flights(&inp.map, self.cfg.min_points);
+        let flight_down = found
+            .iter()
+            .flatten()
+            .any(|f| f.direction == Direction::Down);
+        // Floors not visited yet first; else, with the LLM term on, the target's usual floor
+        // (the floor prior), and no flight the other way.
+        let floor_reasoning = self.cfg.stair.terms.llm;
+        let way = match unvisited_direction(&self.visited_z, inp.floor_z) {
+            Some(d) => Way::Rather(d),
+            None => match floor_reasoning
+                .then(|| crate::floor_prior::way_to_usual_floor(inp.target, seen, flight_down))
+                .flatten()
+            {
+                Some(d) => Way::Only(d),
+                None => Way::Any,
+            },
+        };
+        let region = region_among(
+            &inp.map,
+            found.as_deref(),
+            self.cfg.min_points,
+            inp.agent,
+            inp.floor,
+            way,
+        );
         match floor_goal {
-            FloorGoal::StairEntrance(p) => {
+            FloorGoal::StairEntrance(mut p) => {
+                // The entrance as mapped now (it was chosen with part of the flight seen).
+                if let Some(r) = region.filter(|_| !self.at_entrance) {
+                    if self.inter.refine_region(r, REFINE_WITHIN_M) {
+                        p = r.entrance;
+                    }
+                }
                 // At the flight's entrance (its foot going up, its head going down): walk along
                 // it (the state machine follows once the robot reports being on the stairs).
                 if p.dist(inp.agent) < self.cfg.entrance_reached_m {
@@ -371,20 +422,10 @@ impl Policy {
 
         // 3. The stair decision (MFNP's N), only with stairs mapped on this floor.
         if self.cfg.stair_policy && self.inter.stair_policy_enabled(step) {
-            let seen = CategorySet::from_ids(
-                (0..category::NUM_OBJECTS as u8)
-                    .map(|k| category::OBJECT_BASE + k)
-                    .filter(|&id| {
-                        inp.summary
-                            .category_cells
-                            .get(id as usize)
-                            .is_some_and(|&n| n > 0)
-                    }),
-            );
             let (p_llm, p_source) = match self.llm_floor_p {
                 Some(p) => (p, PSource::Llm),
                 None => (
-                    crate::prior::floor_change_prior(inp.target, seen),
+                    crate::floor_prior::floor_change_p(inp.target, seen, flight_down),
                     PSource::Prior,
                 ),
             };

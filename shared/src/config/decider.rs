@@ -56,6 +56,10 @@ pub struct StairPolicyConfig {
     /// No floor change in the first / last steps of an episode.
     pub min_step: u32,
     pub margin_end: u32,
+    /// A P_LLM of at least `sure_p` (an answer, or the floor prior knowing that the target's
+    /// usual floor is another one) opens the window at `sure_min_step` instead of `min_step`.
+    pub sure_p: f32,
+    pub sure_min_step: u32,
     /// Window of the explored-area growth E_t.
     pub growth_window: u32,
     /// Give up a floor change after this many steps and cool down.
@@ -73,6 +77,8 @@ impl Default for StairPolicyConfig {
             threshold: 0.6,
             min_step: 150,
             margin_end: 200,
+            sure_p: 0.8,
+            sure_min_step: 50,
             growth_window: 10,
             timeout_steps: 200,
             cooldown_steps: 50,
@@ -166,6 +172,7 @@ impl DeciderConfig {
             p.range(k, v as f64, 0.0, 10.0);
         }
         p.range("decider.stair.threshold", s.threshold as f64, 0.0, 40.0);
+        p.range("decider.stair.sure_p", s.sure_p as f64, 0.0, 1.0);
         if s.growth_window == 0 {
             p.add("decider.stair.growth_window", "must be >= 1");
         }
