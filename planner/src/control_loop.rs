@@ -13,8 +13,9 @@ use std::time::Duration;
 
 use mfnp_shared::config::{Config, RunMode};
 use mfnp_shared::msg::{
-    LocalMap, NavCmd, NavGoal, RobotState, CH_OBSTACLE, CMD_DISCRETE, CMD_STAND, CMD_VELOCITY,
-    GAIT_STAIRS, GAIT_TROT, GOAL_NONE, GOAL_STAIRS_TRAVERSE, GOAL_STOP, LINK_OK, MODE_WALK,
+    LocalMap, NavCmd, NavGoal, RobotState, CH_EXPLORED, CH_OBSTACLE, CMD_DISCRETE, CMD_STAND,
+    CMD_VELOCITY, GAIT_STAIRS, GAIT_TROT, GOAL_NONE, GOAL_STAIRS_TRAVERSE, GOAL_STOP, LINK_OK,
+    MODE_WALK,
 };
 use mfnp_shared::runtime::{
     create_node, ms_to_ns, now_ns, Inlet, LatencyHistogram, Outlet, Profiler, Shutdown, Systemd,
@@ -78,6 +79,7 @@ fn view(map: &LocalMap, goal_kind: u8) -> MapView<'_> {
         avoid: stairs
             .filter(|_| goal_kind != GOAL_STAIRS_TRAVERSE)
             .map(|c| map.channel(c)),
+        explored: Some(map.channel(CH_EXPLORED)),
         rows: h.rows as usize,
         cols: h.cols as usize,
         origin_x: h.origin_x,

@@ -20,6 +20,8 @@ pub struct MapView<'a> {
     /// Stair cells to keep off (a flight can only be walked from its ends), or None while the
     /// goal is to climb or descend it.
     pub avoid: Option<&'a [u8]>,
+    /// Explored cells (> 0), where known: an object goal is approached over known floor.
+    pub explored: Option<&'a [u8]>,
     pub rows: usize,
     pub cols: usize,
     pub origin_x: f32,
@@ -225,6 +227,15 @@ impl Navigator {
         {
             return false;
         }
+        if goal.stop_at_goal {
+            if let Some(explored) = map.explored.filter(|e| e.len() == n) {
+                let trav = &self.trav;
+                let known = |i: usize| trav[i] != 0 && explored[i] != 0;
+                if !keep_known_goal_cells(&mut self.goal_mask, known) {
+                    nearest_free(&mut self.goal_mask, known, map, goal.x, goal.y);
+                }
+            }
+        }
         if !self
             .goal_mask
             .iter()
@@ -234,7 +245,9 @@ impl Navigator {
             // Every goal cell is blocked (a stair entrance placed on the flight, a point in an
             // inflated wall): approach the free cells nearest to it instead of turning on the
             // spot with no distance field.
-            let found = nearest_free(&mut self.goal_mask, &self.trav, map, goal.x, goal.y);
+            let trav = &self.trav;
+            let free = |i: usize| trav[i] != 0;
+            let found = nearest_free(&mut self.goal_mask, free, map, goal.x, goal.y);
             tracing::debug!(found, "goal blocked; heading for the nearest free cells");
         }
         // The local policies only read cells nearer the goal than the agent (the ring ahead and
@@ -438,13 +451,35 @@ impl Navigator {
     }
 }
 
+/// Keeps only the `known` cells (explored and free) of an object goal's disc, if it has any;
+/// returns whether it had. Unknown cells are free to the planner, and the disc around an object
+/// against a wall reaches through it: the agent then went round the building to reach the far
+/// side of the wall.
+fn keep_known_goal_cells(mask: &mut [u8], known: impl Fn(usize) -> bool) -> bool {
+    if !(0..mask.len()).any(|i| mask[i] != 0 && known(i)) {
+        return false;
+    }
+    for (i, m) in mask.iter_mut().enumerate() {
+        if !known(i) {
+            *m = 0;
+        }
+    }
+    true
+}
+
 /// Free cells this far from a blocked goal still stand in for it, metres.
 const BLOCKED_GOAL_REACH_M: f32 = 1.0;
 
-/// Replaces `mask` by the traversible cells within [`BLOCKED_GOAL_REACH_M`] of world (x, y) that
-/// are nearest to it (within one cell of the nearest); returns how many. Leaves `mask` alone
-/// when there are none.
-fn nearest_free(mask: &mut [u8], trav: &[u8], map: &MapView, x: f32, y: f32) -> usize {
+/// Replaces `mask` by the `free` cells within [`BLOCKED_GOAL_REACH_M`] of world (x, y) that are
+/// nearest to it (within one cell of the nearest); returns how many. Leaves `mask` alone when
+/// there are none.
+fn nearest_free(
+    mask: &mut [u8],
+    free: impl Fn(usize) -> bool,
+    map: &MapView,
+    x: f32,
+    y: f32,
+) -> usize {
     let (cx, cy) = map.to_cells(x, y);
     let rc = BLOCKED_GOAL_REACH_M / map.resolution_m;
     let (r0, r1) = (
@@ -462,7 +497,7 @@ fn nearest_free(mask: &mut [u8], trav: &[u8], map: &MapView, x: f32, y: f32) -> 
     let mut best = f32::INFINITY;
     for r in r0..r1 {
         for c in c0..c1 {
-            if trav[r * map.cols + c] != 0 && d2(r, c) <= rc * rc {
+            if free(r * map.cols + c) && d2(r, c) <= rc * rc {
                 best = best.min(d2(r, c));
             }
         }
@@ -475,7 +510,7 @@ fn nearest_free(mask: &mut [u8], trav: &[u8], map: &MapView, x: f32, y: f32) -> 
     let mut n = 0;
     for r in r0..r1 {
         for c in c0..c1 {
-            if trav[r * map.cols + c] != 0 && d2(r, c) <= limit {
+            if free(r * map.cols + c) && d2(r, c) <= limit {
                 mask[r * map.cols + c] = 1;
                 n += 1;
             }

@@ -54,3 +54,48 @@ fn a_goal_on_avoided_stairs_is_approached_at_their_edge() {
     let (x_free, _) = drive(None);
     assert!(x_free > x, "x = {x_free} vs {x}");
 }
+
+/// A deep object (rows 47..60, columns 35..65) against a wall (row 60, open only at
+/// columns 95..) whose far side is unexplored. The object goal's disc reaches through the wall,
+/// where unknown cells are free to the planner.
+#[test]
+fn an_object_goal_against_a_wall_is_approached_over_known_floor() {
+    let mut obstacle = vec![0u8; N * N];
+    let mut explored = vec![0u8; N * N];
+    for c in 0..95 {
+        obstacle[60 * N + c] = 1;
+    }
+    for r in 47..60 {
+        for c in 35..65 {
+            obstacle[r * N + c] = 1;
+        }
+    }
+    for r in 0..60 {
+        for c in 0..N {
+            explored[r * N + c] = 1;
+        }
+    }
+    let mut goal = common::goal_at(50.5 * 0.05, 57.5 * 0.05, 0.5);
+    goal.stop_at_goal = true;
+    let first_distance = |explored: Option<&[u8]>| {
+        let map = MapView {
+            explored,
+            ..common::open_map(&obstacle, N, N)
+        };
+        let mut nav = Navigator::new(NavParams::default());
+        nav.plan_discrete(
+            &map,
+            &goal,
+            50.5 * 0.05,
+            20.5 * 0.05,
+            std::f32::consts::FRAC_PI_2,
+        )
+        .decision
+        .distance_cells
+    };
+    let known = first_distance(Some(&explored));
+    let unknown = first_distance(None);
+    // Straight up to the object's inflated face (~24 cells), not round through the gap (> 100).
+    assert!(known < 35.0, "with the explored plane: {known}");
+    assert!(unknown > 100.0, "without it the far side wins: {unknown}");
+}

@@ -53,6 +53,7 @@ pub fn open_map(obstacle: &[u8], rows: usize, cols: usize) -> mfnp_planner::navi
     mfnp_planner::navigate::MapView {
         obstacle,
         avoid: None,
+        explored: None,
         rows,
         cols,
         origin_x: 0.0,
