@@ -1,9 +1,9 @@
 //! A hand-written FLOOR prior: which floor of a house a target usually is on, and what the floor
 //! the robot is on looks like. Common household layout written down by hand (living room and
 //! kitchen on the ground floor, bedrooms upstairs), not an LLM's output and not fitted to data.
-//! It stands in for the LLM's floor reasoning when no answer is available:
-//! * P_LLM, "search another floor now?" ([`floor_change_p`]);
-//! * which way to go when flights lead both up and down ([`way_to_usual_floor`]).
+//! * P_LLM, "search another floor now?" ([`floor_change_p`]), when no LLM answer is there;
+//! * which way to go ([`way_to_usual_floor`]): the LLM is not asked that, so this holds
+//!   with an answer too (and is off with the LLM term, in the `mfnp-no-llm` ablation).
 
 use mfnp_shared::category;
 
@@ -41,10 +41,12 @@ fn ground_sign(seen: CategorySet) -> bool {
     .any(|&id| seen.contains(id))
 }
 
-/// The kind of the current floor, from the objects seen on it and whether a flight leads down
-/// from it (then it is not the ground floor). `None` when nothing tells, or the signs disagree.
-pub fn floor_kind(seen: CategorySet, flight_down: bool) -> Option<FloorKind> {
-    let upper = flight_down || seen.contains(category::BED);
+/// The kind of the current floor, from the objects seen on it and whether the only flights
+/// mapped lead down from it (`top_floor`: then it is not the ground floor; a flight down beside
+/// one up says nothing, it may go to a basement). `None` when nothing tells, or the signs
+/// disagree.
+pub fn floor_kind(seen: CategorySet, top_floor: bool) -> Option<FloorKind> {
+    let upper = top_floor || seen.contains(category::BED);
     match (ground_sign(seen), upper) {
         (true, false) => Some(FloorKind::Ground),
         (false, true) => Some(FloorKind::Upper),
@@ -55,11 +57,11 @@ pub fn floor_kind(seen: CategorySet, flight_down: bool) -> Option<FloorKind> {
 /// P("search another floor now?"). The target seen here: 0.1. Its usual floor known and the
 /// current floor's kind told: 0.25 when they match, 0.85 when they do not. Otherwise the
 /// co-occurrence stand-in ([`crate::prior::floor_change_prior`], 0.3..0.7).
-pub fn floor_change_p(target: u8, seen: CategorySet, flight_down: bool) -> f32 {
+pub fn floor_change_p(target: u8, seen: CategorySet, top_floor: bool) -> f32 {
     if seen.contains(target) {
         return 0.1;
     }
-    match (usual_floor(target), floor_kind(seen, flight_down)) {
+    match (usual_floor(target), floor_kind(seen, top_floor)) {
         (Some(u), Some(k)) if u == k => 0.25,
         (Some(_), Some(_)) => 0.85,
         _ => crate::prior::floor_change_prior(target, seen),
@@ -68,9 +70,9 @@ pub fn floor_change_p(target: u8, seen: CategorySet, flight_down: bool) -> f32 {
 
 /// The way to the target's usual floor: down to the ground floor, up to the bedrooms; `None`
 /// when it has none, or the robot is already on a floor of that kind.
-pub fn way_to_usual_floor(target: u8, seen: CategorySet, flight_down: bool) -> Option<Direction> {
+pub fn way_to_usual_floor(target: u8, seen: CategorySet, top_floor: bool) -> Option<Direction> {
     let usual = usual_floor(target)?;
-    if floor_kind(seen, flight_down) == Some(usual) {
+    if floor_kind(seen, top_floor) == Some(usual) {
         return None;
     }
     Some(match usual {
@@ -100,7 +102,7 @@ mod tests {
     }
 
     #[test]
-    fn a_bedroom_floor_or_a_flight_down_sends_a_sofa_search_down() {
+    fn a_bedroom_floor_or_a_top_floor_sends_a_sofa_search_down() {
         assert_eq!(
             floor_kind(seen(&[BED, SINK]), false),
             Some(FloorKind::Upper)

@@ -139,6 +139,8 @@ pub struct InterFloor {
     last_floor: Option<i32>,
     disabled_until: u32,
     events: Vec<InterFloorEvent>,
+    /// The entrance of the floor change under way as first chosen.
+    chosen_entrance: Option<Point2>,
 }
 
 impl InterFloor {
@@ -149,6 +151,7 @@ impl InterFloor {
             last_floor: None,
             disabled_until: 0,
             events: Vec::new(),
+            chosen_entrance: None,
         }
     }
 
@@ -171,8 +174,9 @@ impl InterFloor {
     }
 
     /// The flight being walked to, as mapped now: replaces the region of the floor change under
-    /// way when it is the same flight (same direction, entrance within `same_within_m`) and the
-    /// robot has not entered it yet. The flight was chosen when part of it was seen; the closer
+    /// way when it is the same flight (same direction, entrance within `same_within_m` of the
+    /// one chosen, so that small moves cannot add up to another flight) and the robot has not
+    /// entered it yet. The flight was chosen when part of it was seen; the closer
     /// the robot gets, the better the map knows where its entry end is. Returns whether it did.
     pub fn refine_region(&mut self, region: StairRegion, same_within_m: f32) -> bool {
         let FloorState::GoingToStairs {
@@ -185,7 +189,9 @@ impl InterFloor {
         let finite = region.entrance.is_finite() && region.far_end.is_finite();
         if !finite
             || region.direction != current.direction
-            || region.entrance.dist(current.entrance) > same_within_m
+            || self
+                .chosen_entrance
+                .is_none_or(|e| region.entrance.dist(e) > same_within_m)
         {
             return false;
         }
@@ -206,6 +212,7 @@ impl InterFloor {
             from_floor: floor,
             region,
         };
+        self.chosen_entrance = Some(region.entrance);
         self.emit(
             step,
             EventKind::Started {

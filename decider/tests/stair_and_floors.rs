@@ -329,3 +329,32 @@ fn timeout_while_going_to_stairs_and_unplanned_change() {
     r.far_end.x = f32::NAN;
     assert!(!m.request_floor_change(0, 0, r));
 }
+
+#[test]
+fn the_entrance_follows_the_same_flight_as_mapped_but_not_another() {
+    let mut m = InterFloor::new(InterFloorConfig::default());
+    let moved = |x: f32| StairRegion {
+        entrance: Point2::new(x, 0.0),
+        ..region(Direction::Down)
+    };
+    // Not changing floor: nothing to refine.
+    assert!(!m.refine_region(moved(4.5), 1.5));
+    assert!(m.request_floor_change(200, 1, region(Direction::Down)));
+    // The same flight seen better: the entrance moves with it.
+    assert!(m.refine_region(moved(5.0), 1.5));
+    assert_eq!(
+        m.update(obs(201, 1, false)),
+        FloorGoal::StairEntrance(Point2::new(5.0, 0.0))
+    );
+    // Steps of 1 m cannot walk the entrance to another flight: the test is against the first.
+    assert!(!m.refine_region(moved(6.0), 1.5));
+    // Nor a flight the other way.
+    let up = StairRegion {
+        entrance: Point2::new(4.2, 0.0),
+        ..region(Direction::Up)
+    };
+    assert!(!m.refine_region(up, 1.5));
+    // On the flight the region is kept.
+    m.update(obs(210, 1, true));
+    assert!(!m.refine_region(moved(4.1), 1.5));
+}

@@ -111,6 +111,9 @@ pub struct Navigator {
     replan_times: Option<ReplanTimes>,
     stuck: StuckMonitor,
     forgotten_marks: u64,
+    /// The goal was unreachable from the agent: the field leads to the reachable cell nearest
+    /// to it instead, where the agent must not STOP.
+    approaching: bool,
 }
 
 impl Navigator {
@@ -132,6 +135,7 @@ impl Navigator {
             replan_times: None,
             stuck: StuckMonitor::new(params.stuck),
             forgotten_marks: 0,
+            approaching: false,
         }
     }
 
@@ -173,6 +177,7 @@ impl Navigator {
     /// Builds traversible + goal field. Returns false if the goal or agent is off the map.
     fn prepare(&mut self, map: &MapView, goal: &GoalSpec, agent: Pose2) -> bool {
         let start = std::time::Instant::now();
+        self.approaching = false;
         let n = map.rows * map.cols;
         self.blocked.resize(n, 0);
         self.trav.resize(n, 0);
@@ -268,6 +273,11 @@ impl Navigator {
                 &opts,
             )
             .is_ok();
+        if let (true, Some((r, c))) = (ok, opts.stop_at) {
+            if !self.fmm.distance(r as isize, c as isize).is_finite() {
+                self.approach_nearest_reachable(map, goal, (r, c), &opts);
+            }
+        }
         self.replan_times = Some(ReplanTimes {
             total_ns: start.elapsed().as_nanos() as u64,
             fmm_ns: fmm_start.elapsed().as_nanos() as u64,
@@ -315,7 +325,8 @@ impl Navigator {
         // Repeated collisions can ring the agent with its own marks until the goal is
         // unreachable, and then it would only ever turn. The marks are guesses about unseen
         // obstacles, not map evidence: forget the nearby ones and plan again.
-        if !decision.distance_cells.is_finite() && self.forget_marks_near(map, x, y) > 0 {
+        let cut_off = self.approaching || !decision.distance_cells.is_finite();
+        if cut_off && self.forget_marks_near(map, x, y) > 0 {
             decision = self.decide_discrete(map, goal, pose);
         }
         let action = self.collision.override_action().unwrap_or(decision.action);
@@ -383,10 +394,72 @@ impl Navigator {
         out.cmd
     }
 
+    /// The goal is cut off from the agent (an object behind furniture that closed the way, a
+    /// mis-mapped wall): heads for the cell the agent can reach that is nearest to the goal, so
+    /// it moves and looks again instead of turning on the spot until the episode ends.
+    fn approach_nearest_reachable(
+        &mut self,
+        map: &MapView,
+        goal: &GoalSpec,
+        agent: (usize, usize),
+        opts: &SolveOptions,
+    ) {
+        let from_agent = SolveOptions {
+            stop_at: None,
+            ..*opts
+        };
+        if self
+            .fmm
+            .solve(
+                &self.trav,
+                map.rows,
+                map.cols,
+                Sources::Cells(&[agent]),
+                &from_agent,
+            )
+            .is_err()
+        {
+            return;
+        }
+        let (gx, gy) = map.to_cells(goal.x, goal.y);
+        let mut best: Option<(f32, usize, usize)> = None;
+        for r in 0..map.rows {
+            for c in 0..map.cols {
+                if !self.fmm.distance(r as isize, c as isize).is_finite() {
+                    continue;
+                }
+                let (dx, dy) = (c as f32 + 0.5 - gx, r as f32 + 0.5 - gy);
+                let d2 = dx * dx + dy * dy;
+                if best.is_none_or(|b| d2 < b.0) {
+                    best = Some((d2, r, c));
+                }
+            }
+        }
+        let Some((d2, r, c)) = best else {
+            return;
+        };
+        self.goal_mask.fill(0);
+        self.goal_mask[r * map.cols + c] = 1;
+        self.approaching = true;
+        tracing::debug!(
+            row = r,
+            col = c,
+            off_m = d2.sqrt() * map.resolution_m,
+            "goal unreachable; heading for the nearest reachable cell"
+        );
+        let _ = self.fmm.solve(
+            &self.trav,
+            map.rows,
+            map.cols,
+            Sources::Mask(&self.goal_mask),
+            opts,
+        );
+    }
+
     fn decide_discrete(&mut self, map: &MapView, goal: &GoalSpec, pose: Pose2) -> Decision {
         if self.prepare(map, goal, pose) {
-            self.policy
-                .act(&self.fmm, &self.trav, pose, goal.stop_at_goal)
+            let stop = goal.stop_at_goal && !self.approaching;
+            self.policy.act(&self.fmm, &self.trav, pose, stop)
         } else {
             Decision {
                 action: Action::TurnLeft,
@@ -505,7 +578,7 @@ fn nearest_free(
     if !best.is_finite() {
         return 0;
     }
-    let limit = (best.sqrt() + 1.0).powi(2);
+    let limit = (best.sqrt() + 1.0).powi(2).min(rc * rc);
     mask.fill(0);
     let mut n = 0;
     for r in r0..r1 {

@@ -99,3 +99,38 @@ fn an_object_goal_against_a_wall_is_approached_over_known_floor() {
     assert!(known < 35.0, "with the explored plane: {known}");
     assert!(unknown > 100.0, "without it the far side wins: {unknown}");
 }
+
+/// An object goal inside a closed box (rows 40..=60, columns 70..=90 walled): unreachable. The
+/// agent heads for the reachable cell nearest to it, and does not STOP there (it is not the
+/// object).
+#[test]
+fn an_unreachable_goal_is_approached_and_not_stopped_at() {
+    let mut obstacle = vec![0u8; N * N];
+    for i in 70..=90 {
+        obstacle[40 * N + i] = 1;
+        obstacle[60 * N + i] = 1;
+    }
+    for r in 40..=60 {
+        obstacle[r * N + 70] = 1;
+        obstacle[r * N + 90] = 1;
+    }
+    let map = common::open_map(&obstacle, N, N);
+    let mut goal = common::goal_at(80.5 * 0.05, 50.5 * 0.05, 0.3);
+    goal.stop_at_goal = true;
+    let mut nav = Navigator::new(NavParams::default());
+    let (mut x, y, mut yaw) = (20.5 * 0.05, 50.5 * 0.05, 0.0f32);
+    for step in 0..80 {
+        let out = nav.plan_discrete(&map, &goal, x, y, yaw);
+        assert!(out.decision.distance_cells.is_finite(), "step {step}");
+        assert_ne!(out.action, Action::Stop, "step {step} at x = {x}");
+        match out.action {
+            Action::MoveForward => x += 0.25 * yaw.cos(),
+            Action::TurnLeft => yaw += std::f32::consts::FRAC_PI_6,
+            Action::TurnRight => yaw -= std::f32::consts::FRAC_PI_6,
+            _ => {}
+        }
+    }
+    // Up to the box's west wall (column 70 = 3.5 m, less the inflation and the stop radius).
+    assert!(x > 3.5 - 0.6, "x = {x}");
+    assert!(x < 3.5, "x = {x}");
+}

@@ -330,17 +330,20 @@ impl Policy {
         }
         let seen = seen_on_floor(inp.summary);
         let found = mapped_flights(&inp.map, self.cfg.min_points);
-        let flight_down = found
-            .iter()
-            .flatten()
-            .any(|f| f.direction == Direction::Down);
-        // Floors not visited yet first; else, with the LLM term on, the target's usual floor
-        // (the floor prior), and no flight the other way.
+        let has = |d: Direction| found.iter().flatten().any(|f| f.direction == d);
+        let top_floor = has(Direction::Down) && !has(Direction::Up);
+        // On the way to a flight: that flight's way. Else floors not visited yet first; else,
+        // with the LLM term on, the target's usual floor (the floor prior), and no flight the
+        // other way.
         let floor_reasoning = self.cfg.stair.terms.llm;
-        let way = match unvisited_direction(&self.visited_z, inp.floor_z) {
-            Some(d) => Way::Rather(d),
-            None => match floor_reasoning
-                .then(|| crate::floor_prior::way_to_usual_floor(inp.target, seen, flight_down))
+        let way = match (
+            self.inter.state(),
+            unvisited_direction(&self.visited_z, inp.floor_z),
+        ) {
+            (FloorState::GoingToStairs { region, .. }, _) => Way::Only(region.direction),
+            (_, Some(d)) => Way::Rather(d),
+            (_, None) => match floor_reasoning
+                .then(|| crate::floor_prior::way_to_usual_floor(inp.target, seen, top_floor))
                 .flatten()
             {
                 Some(d) => Way::Only(d),
@@ -425,7 +428,7 @@ impl Policy {
             let (p_llm, p_source) = match self.llm_floor_p {
                 Some(p) => (p, PSource::Llm),
                 None => (
-                    crate::floor_prior::floor_change_p(inp.target, seen, flight_down),
+                    crate::floor_prior::floor_change_p(inp.target, seen, top_floor),
                     PSource::Prior,
                 ),
             };
