@@ -149,10 +149,11 @@ fn without_heights_the_old_guess_stands() {
 }
 
 #[test]
-fn measured_direction_overrides_the_floor_guess_and_level_cells_do_not() {
+fn measured_direction_overrides_the_floor_guess_and_cells_that_do_not_rise_tell_nothing() {
     // On a floor other than the start the old guess is "down". A flight rising from here is up;
-    // stair-labelled cells that never rise (a landing, a mislabelled floor) tell nothing, and
-    // the guess stands.
+    // stair-labelled cells that never rise (a landing, a mislabelled floor, the edge of a
+    // flight overhead seen from afar) are no flight, and nothing is guessed from them while the
+    // heights are there; without the height channel the guess stands.
     let agent = Point2::new(x_of(5), x_of(30));
     let mut rising = Map::new();
     rising.flight((20, 40), (10, 60), rising_from(10));
@@ -160,6 +161,10 @@ fn measured_direction_overrides_the_floor_guess_and_level_cells_do_not() {
     assert_eq!(r.direction, Direction::Up);
     let mut level = Map::new();
     level.flight((20, 40), (10, 60), |_| 0.05);
-    let r = stair_region(&level.window(6), 2, agent, 1, Way::Any).expect("the fallback region");
+    assert!(stair_region(&level.window(6), 2, agent, 1, Way::Any).is_none());
+    let mut edge = Map::new();
+    edge.flight((10, 33), (60, 61), |_| 2.5);
+    assert!(stair_region(&edge.window(6), 2, agent, 0, Way::Any).is_none());
+    let r = stair_region(&level.window(5), 2, agent, 1, Way::Any).expect("the fallback region");
     assert_eq!(r.direction, Direction::Down);
 }

@@ -104,8 +104,8 @@ pub(super) fn mapped_flights(w: &MapWindow, min_points: u8) -> Option<Vec<flight
 /// The flight to take, as mapped. With the stair height channel the stair cells are split into
 /// flights and each one's entry (the end level with this floor) and direction are read off the
 /// heights ([`mapped_flights`]); among those `way` allows, one going its way, else
-/// the nearest, is taken. Without heights, or when no flight's ends are told apart,
-/// `axis_region` guesses from the floor around the ends.
+/// the nearest, is taken. Only without the height channel does `axis_region` guess from the
+/// floor around the ends.
 pub fn stair_region(
     w: &MapWindow,
     min_points: u8,
@@ -137,13 +137,11 @@ pub(super) fn region_among(
             Way::Any => None,
             Way::Rather(d) | Way::Only(d) => Some(d),
         };
-        if let Some(f) = flights::choose(&allowed, agent, prefer) {
-            return Some(region_of(&f.axis, f.entry_sign, f.direction));
-        }
-        if !found.is_empty() {
-            // Flights are mapped, just none this way.
-            return None;
-        }
+        // With heights, a flight is known once its ends are told apart; a few stair cells seen
+        // from afar (the edge of a flight overhead, all at one height) are not enough to guess
+        // its axis from, and a guess sent agents into walls for the whole floor-change timeout.
+        return flights::choose(&allowed, agent, prefer)
+            .map(|f| region_of(&f.axis, f.entry_sign, f.direction));
     }
     axis_region(w, plane, min_points, agent, floor).filter(|r| way.allows(r.direction))
 }
