@@ -288,6 +288,14 @@ fn mark_small_holes(
         if explored[start] > thr || s.holes[start] != 0 {
             continue;
         }
+        // An unexplored left or upper neighbour was visited before this cell; had it been in a
+        // small hole, that hole's fill would have reached this cell. So it is open, and so is
+        // this cell: most of a map is open unknown, and this keeps the pass at a few ns a cell.
+        let (r, c) = (start / cols, start % cols);
+        if (c > 0 && explored[start - 1] <= thr) || (r > 0 && explored[start - cols] <= thr) {
+            s.holes[start] = HOLE_OPEN;
+            continue;
+        }
         s.members.clear();
         s.stack.clear();
         s.stack.push(start as u32);

@@ -176,3 +176,70 @@ fn small_enclosed_holes_are_no_frontier() {
     assert!(res.candidates.len() > 2, "{:?}", res.candidates);
     assert_eq!(s.frontier[8 * N + 7], 1);
 }
+
+/// Filled holes counted against a plain labelling of every 4-connected unexplored region, on
+/// random maps.
+#[test]
+fn hole_filling_matches_a_plain_labelling() {
+    let (rows, cols) = (60, 70);
+    let mut seed = 7u64;
+    let mut rand = move || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (seed >> 33) as u32
+    };
+    for density in [2u32, 5, 10, 30, 60] {
+        let explored: Vec<u8> = (0..rows * cols)
+            .map(|_| if rand() % 100 < density { 0 } else { 200 })
+            .collect();
+        let obstacle = vec![0u8; rows * cols];
+        let params = FrontierParams {
+            max_hole_cells: 16,
+            ..Default::default()
+        };
+        let mut s = FrontierScratch::default();
+        let res =
+            frontier_candidates(&obstacle, &explored, rows, cols, (0, 0), &params, &mut s).unwrap();
+        // Reference: label each region, count those of <= 16 cells off the border.
+        let mut label = vec![0u32; rows * cols];
+        let mut want = 0;
+        let mut next = 0;
+        for start in 0..rows * cols {
+            if explored[start] != 0 || label[start] != 0 {
+                continue;
+            }
+            next += 1;
+            let (mut stack, mut size, mut border) = (vec![start], 0, false);
+            label[start] = next;
+            while let Some(i) = stack.pop() {
+                size += 1;
+                let (r, c) = (i / cols, i % cols);
+                border |= r == 0 || c == 0 || r + 1 == rows || c + 1 == cols;
+                let mut near = Vec::new();
+                if c > 0 {
+                    near.push(i - 1);
+                }
+                if c + 1 < cols {
+                    near.push(i + 1);
+                }
+                if r > 0 {
+                    near.push(i - cols);
+                }
+                if r + 1 < rows {
+                    near.push(i + cols);
+                }
+                for j in near {
+                    if explored[j] == 0 && label[j] == 0 {
+                        label[j] = next;
+                        stack.push(j);
+                    }
+                }
+            }
+            if size <= 16 && !border {
+                want += 1;
+            }
+        }
+        assert_eq!(res.filled_holes, want, "density {density}%");
+    }
+}
