@@ -149,22 +149,23 @@ fn without_heights_the_old_guess_stands() {
 }
 
 #[test]
-fn measured_direction_overrides_the_floor_guess_and_cells_that_do_not_rise_tell_nothing() {
+fn measured_direction_overrides_the_floor_guess_and_a_few_cells_that_do_not_rise_tell_nothing() {
     // On a floor other than the start the old guess is "down". A flight rising from here is up;
     // stair-labelled cells that never rise (a landing, a mislabelled floor, the edge of a
-    // flight overhead seen from afar) are no flight, and nothing is guessed from them while the
-    // heights are there; without the height channel the guess stands.
+    // flight overhead seen from afar) are no flight. Nothing is guessed from a few of them while
+    // the heights are there; from many, or without the height channel, the guess stands.
     let agent = Point2::new(x_of(5), x_of(30));
     let mut rising = Map::new();
     rising.flight((20, 40), (10, 60), rising_from(10));
     let r = stair_region(&rising.window(6), 2, agent, 1, Way::Any).expect("a flight");
     assert_eq!(r.direction, Direction::Up);
-    let mut level = Map::new();
-    level.flight((20, 40), (10, 60), |_| 0.05);
-    assert!(stair_region(&level.window(6), 2, agent, 1, Way::Any).is_none());
     let mut edge = Map::new();
     edge.flight((10, 33), (60, 61), |_| 2.5);
     assert!(stair_region(&edge.window(6), 2, agent, 0, Way::Any).is_none());
-    let r = stair_region(&level.window(5), 2, agent, 1, Way::Any).expect("the fallback region");
+    assert!(stair_region(&edge.window(5), 2, agent, 0, Way::Any).is_some());
+    // 1000 level cells: enough to guess from.
+    let mut level = Map::new();
+    level.flight((20, 40), (10, 60), |_| 0.05);
+    let r = stair_region(&level.window(6), 2, agent, 1, Way::Any).expect("the fallback region");
     assert_eq!(r.direction, Direction::Down);
 }

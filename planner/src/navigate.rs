@@ -273,7 +273,9 @@ impl Navigator {
                 &opts,
             )
             .is_ok();
-        if let (true, Some((r, c))) = (ok, opts.stop_at) {
+        // Object goals only: a flight's far end is often cut off in the map of the floor being
+        // left, and the robot walking on regardless is what gets it there.
+        if let (true, true, Some((r, c))) = (ok, goal.stop_at_goal, opts.stop_at) {
             if !self.fmm.distance(r as isize, c as isize).is_finite() {
                 self.approach_nearest_reachable(map, goal, (r, c), &opts);
             }

@@ -104,8 +104,8 @@ pub(super) fn mapped_flights(w: &MapWindow, min_points: u8) -> Option<Vec<flight
 /// The flight to take, as mapped. With the stair height channel the stair cells are split into
 /// flights and each one's entry (the end level with this floor) and direction are read off the
 /// heights ([`mapped_flights`]); among those `way` allows, one going its way, else
-/// the nearest, is taken. Only without the height channel does `axis_region` guess from the
-/// floor around the ends.
+/// the nearest, is taken. Without the height channel, or with no flight told apart among at
+/// least [`GUESS_MIN_CELLS`] stair cells, `axis_region` guesses from the floor around the ends.
 pub fn stair_region(
     w: &MapWindow,
     min_points: u8,
@@ -137,14 +137,24 @@ pub(super) fn region_among(
             Way::Any => None,
             Way::Rather(d) | Way::Only(d) => Some(d),
         };
-        // With heights, a flight is known once its ends are told apart; a few stair cells seen
-        // from afar (the edge of a flight overhead, all at one height) are not enough to guess
-        // its axis from, and a guess sent agents into walls for the whole floor-change timeout.
-        return flights::choose(&allowed, agent, prefer)
-            .map(|f| region_of(&f.axis, f.entry_sign, f.direction));
+        if let Some(f) = flights::choose(&allowed, agent, prefer) {
+            return Some(region_of(&f.axis, f.entry_sign, f.direction));
+        }
+        // No flight told apart. A few stair cells seen from afar (the edge of a flight overhead,
+        // all at one height) are too little to guess an axis from: a guess sent agents into
+        // walls for the whole floor-change timeout. A flight seen in two pieces (its foot close
+        // by, the rest in a sparse line) has enough cells for the guess.
+        let cells = plane.iter().filter(|&&v| v >= min_points).count();
+        if !found.is_empty() || cells < GUESS_MIN_CELLS {
+            return None;
+        }
     }
     axis_region(w, plane, min_points, agent, floor).filter(|r| way.allows(r.direction))
 }
+
+/// With the height channel, the axis is guessed only from at least this many stair cells
+/// (0.25 m²).
+const GUESS_MIN_CELLS: usize = 100;
 
 /// Entrance 0.35 m outside the entry end along the axis (a flight cannot be stepped onto from its
 /// sides); far end 0.8 m beyond the last stair seen, so that the agent walks off the flight.
