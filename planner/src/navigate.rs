@@ -557,14 +557,7 @@ fn nearest_free(
 ) -> usize {
     let (cx, cy) = map.to_cells(x, y);
     let rc = BLOCKED_GOAL_REACH_M / map.resolution_m;
-    let (r0, r1) = (
-        (cy - rc).floor().max(0.0) as usize,
-        ((cy + rc).ceil().max(0.0) as usize).min(map.rows),
-    );
-    let (c0, c1) = (
-        (cx - rc).floor().max(0.0) as usize,
-        ((cx + rc).ceil().max(0.0) as usize).min(map.cols),
-    );
+    let ((r0, r1), (c0, c1)) = cell_box(map, cx, cy, rc);
     let d2 = |r: usize, c: usize| {
         let (dx, dy) = (c as f32 + 0.5 - cx, r as f32 + 0.5 - cy);
         dx * dx + dy * dy
@@ -594,18 +587,26 @@ fn nearest_free(
     n
 }
 
+/// The rows and columns (half-open ranges) of the square of half side `rc` cells around cell
+/// coordinates (cx, cy), clipped to the map.
+fn cell_box(map: &MapView, cx: f32, cy: f32, rc: f32) -> ((usize, usize), (usize, usize)) {
+    (
+        (
+            (cy - rc).floor().max(0.0) as usize,
+            ((cy + rc).ceil().max(0.0) as usize).min(map.rows),
+        ),
+        (
+            (cx - rc).floor().max(0.0) as usize,
+            ((cx + rc).ceil().max(0.0) as usize).min(map.cols),
+        ),
+    )
+}
+
 /// Sets the cells within `radius` of world (x, y); returns how many are inside the map.
 fn disc(mask: &mut [u8], map: &MapView, x: f32, y: f32, radius: f32) -> usize {
     let (cx, cy) = map.to_cells(x, y);
     let rc = radius / map.resolution_m;
-    let (r0, r1) = (
-        (cy - rc).floor().max(0.0) as usize,
-        ((cy + rc).ceil().max(0.0) as usize).min(map.rows),
-    );
-    let (c0, c1) = (
-        (cx - rc).floor().max(0.0) as usize,
-        ((cx + rc).ceil().max(0.0) as usize).min(map.cols),
-    );
+    let ((r0, r1), (c0, c1)) = cell_box(map, cx, cy, rc);
     let mut n = 0;
     for r in r0..r1 {
         for c in c0..c1 {
