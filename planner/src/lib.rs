@@ -13,6 +13,7 @@ pub mod control_loop;
 pub mod fmm;
 pub mod fmm_cli;
 pub mod frontier;
+pub mod goal_cells;
 pub mod grid;
 pub mod inflate;
 pub mod local_policy;

@@ -6,6 +6,7 @@ use std::collections::HashMap;
 
 use crate::collision::{mark_block, CollisionEvent, CollisionHandler, CollisionParams};
 use crate::fmm::{FastMarcher, SolveOptions, Sources};
+use crate::goal_cells::{disc, lay_goal, nearest_reached};
 use crate::inflate::{build_traversible, Inflater, TraversibleParams};
 use crate::local_policy::{
     segment_clear, velocity_command, Action, Decision, DiscreteParams, DiscretePolicy, Pose2,
@@ -222,38 +223,8 @@ impl Navigator {
         {
             return false;
         }
-        if disc(
-            &mut self.goal_mask,
-            map,
-            goal.x,
-            goal.y,
-            goal.radius_m.max(map.resolution_m),
-        ) == 0
-        {
+        if !lay_goal(&mut self.goal_mask, &self.trav, map, goal) {
             return false;
-        }
-        if goal.stop_at_goal {
-            if let Some(explored) = map.explored.filter(|e| e.len() == n) {
-                let trav = &self.trav;
-                let known = |i: usize| trav[i] != 0 && explored[i] != 0;
-                if !keep_known_goal_cells(&mut self.goal_mask, known) {
-                    nearest_free(&mut self.goal_mask, known, map, goal.x, goal.y);
-                }
-            }
-        }
-        if !self
-            .goal_mask
-            .iter()
-            .zip(&self.trav)
-            .any(|(&g, &t)| g != 0 && t != 0)
-        {
-            // Every goal cell is blocked (a stair entrance placed on the flight, a point in an
-            // inflated wall): approach the free cells nearest to it instead of turning on the
-            // spot with no distance field.
-            let trav = &self.trav;
-            let free = |i: usize| trav[i] != 0;
-            let found = nearest_free(&mut self.goal_mask, free, map, goal.x, goal.y);
-            tracing::debug!(found, "goal blocked; heading for the nearest free cells");
         }
         // The local policies only read cells nearer the goal than the agent (the ring ahead and
         // the descent path): the front can stop once the agent's cell is final.
@@ -423,21 +394,7 @@ impl Navigator {
         {
             return;
         }
-        let (gx, gy) = map.to_cells(goal.x, goal.y);
-        let mut best: Option<(f32, usize, usize)> = None;
-        for r in 0..map.rows {
-            for c in 0..map.cols {
-                if !self.fmm.distance(r as isize, c as isize).is_finite() {
-                    continue;
-                }
-                let (dx, dy) = (c as f32 + 0.5 - gx, r as f32 + 0.5 - gy);
-                let d2 = dx * dx + dy * dy;
-                if best.is_none_or(|b| d2 < b.0) {
-                    best = Some((d2, r, c));
-                }
-            }
-        }
-        let Some((d2, r, c)) = best else {
+        let Some((d2, r, c)) = nearest_reached(&self.fmm, map, goal) else {
             return;
         };
         self.goal_mask.fill(0);
@@ -524,98 +481,4 @@ impl Navigator {
             m.cells.insert(key, ());
         }
     }
-}
-
-/// Keeps only the `known` cells (explored and free) of an object goal's disc, if it has any;
-/// returns whether it had. Unknown cells are free to the planner, and the disc around an object
-/// against a wall reaches through it: the agent then went round the building to reach the far
-/// side of the wall.
-fn keep_known_goal_cells(mask: &mut [u8], known: impl Fn(usize) -> bool) -> bool {
-    if !(0..mask.len()).any(|i| mask[i] != 0 && known(i)) {
-        return false;
-    }
-    for (i, m) in mask.iter_mut().enumerate() {
-        if !known(i) {
-            *m = 0;
-        }
-    }
-    true
-}
-
-/// Free cells this far from a blocked goal still stand in for it, metres.
-const BLOCKED_GOAL_REACH_M: f32 = 1.0;
-
-/// Replaces `mask` by the `free` cells within [`BLOCKED_GOAL_REACH_M`] of world (x, y) that are
-/// nearest to it (within one cell of the nearest); returns how many. Leaves `mask` alone when
-/// there are none.
-fn nearest_free(
-    mask: &mut [u8],
-    free: impl Fn(usize) -> bool,
-    map: &MapView,
-    x: f32,
-    y: f32,
-) -> usize {
-    let (cx, cy) = map.to_cells(x, y);
-    let rc = BLOCKED_GOAL_REACH_M / map.resolution_m;
-    let ((r0, r1), (c0, c1)) = cell_box(map, cx, cy, rc);
-    let d2 = |r: usize, c: usize| {
-        let (dx, dy) = (c as f32 + 0.5 - cx, r as f32 + 0.5 - cy);
-        dx * dx + dy * dy
-    };
-    let mut best = f32::INFINITY;
-    for r in r0..r1 {
-        for c in c0..c1 {
-            if free(r * map.cols + c) && d2(r, c) <= rc * rc {
-                best = best.min(d2(r, c));
-            }
-        }
-    }
-    if !best.is_finite() {
-        return 0;
-    }
-    let limit = (best.sqrt() + 1.0).powi(2).min(rc * rc);
-    mask.fill(0);
-    let mut n = 0;
-    for r in r0..r1 {
-        for c in c0..c1 {
-            if free(r * map.cols + c) && d2(r, c) <= limit {
-                mask[r * map.cols + c] = 1;
-                n += 1;
-            }
-        }
-    }
-    n
-}
-
-/// The rows and columns (half-open ranges) of the square of half side `rc` cells around cell
-/// coordinates (cx, cy), clipped to the map.
-fn cell_box(map: &MapView, cx: f32, cy: f32, rc: f32) -> ((usize, usize), (usize, usize)) {
-    (
-        (
-            (cy - rc).floor().max(0.0) as usize,
-            ((cy + rc).ceil().max(0.0) as usize).min(map.rows),
-        ),
-        (
-            (cx - rc).floor().max(0.0) as usize,
-            ((cx + rc).ceil().max(0.0) as usize).min(map.cols),
-        ),
-    )
-}
-
-/// Sets the cells within `radius` of world (x, y); returns how many are inside the map.
-fn disc(mask: &mut [u8], map: &MapView, x: f32, y: f32, radius: f32) -> usize {
-    let (cx, cy) = map.to_cells(x, y);
-    let rc = radius / map.resolution_m;
-    let ((r0, r1), (c0, c1)) = cell_box(map, cx, cy, rc);
-    let mut n = 0;
-    for r in r0..r1 {
-        for c in c0..c1 {
-            let (dx, dy) = (c as f32 + 0.5 - cx, r as f32 + 0.5 - cy);
-            if dx * dx + dy * dy <= rc * rc {
-                mask[r * map.cols + c] = 1;
-                n += 1;
-            }
-        }
-    }
-    n
 }

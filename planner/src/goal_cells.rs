@@ -1,0 +1,150 @@
+//! Where a goal lies on the grid: the source cells of the planner's distance field, and the
+//! stand-ins when the goal cannot be reached as given.
+
+use crate::fmm::FastMarcher;
+use crate::navigate::{GoalSpec, MapView};
+
+/// Lays `goal` on the grid as source cells in `mask` (all zero on entry) over the traversible
+/// `trav`: the disc of its radius; for an object goal only its explored free cells (or the
+/// nearest ones); when every cell is blocked, the nearest free cells. Returns false when the
+/// disc misses the map.
+pub(crate) fn lay_goal(mask: &mut [u8], trav: &[u8], map: &MapView, goal: &GoalSpec) -> bool {
+    let radius = goal.radius_m.max(map.resolution_m);
+    if disc(mask, map, goal.x, goal.y, radius) == 0 {
+        return false;
+    }
+    if goal.stop_at_goal {
+        if let Some(explored) = map.explored.filter(|e| e.len() == trav.len()) {
+            let known = |i: usize| trav[i] != 0 && explored[i] != 0;
+            if !keep_known_goal_cells(mask, known) {
+                nearest_free(mask, known, map, goal.x, goal.y);
+            }
+        }
+    }
+    if !mask.iter().zip(trav).any(|(&g, &t)| g != 0 && t != 0) {
+        // Every goal cell is blocked (a stair entrance placed on the flight, a point in an
+        // inflated wall): approach the free cells nearest to it instead of turning on the spot
+        // with no distance field.
+        let found = nearest_free(mask, |i| trav[i] != 0, map, goal.x, goal.y);
+        tracing::debug!(found, "goal blocked; heading for the nearest free cells");
+    }
+    true
+}
+
+/// The cell the current field reaches (a finite distance) that is nearest to the goal point, with
+/// its squared distance in cells; `None` when the field reaches nothing.
+pub(crate) fn nearest_reached(
+    fmm: &FastMarcher,
+    map: &MapView,
+    goal: &GoalSpec,
+) -> Option<(f32, usize, usize)> {
+    let (gx, gy) = map.to_cells(goal.x, goal.y);
+    let mut best: Option<(f32, usize, usize)> = None;
+    for r in 0..map.rows {
+        for c in 0..map.cols {
+            if !fmm.distance(r as isize, c as isize).is_finite() {
+                continue;
+            }
+            let (dx, dy) = (c as f32 + 0.5 - gx, r as f32 + 0.5 - gy);
+            let d2 = dx * dx + dy * dy;
+            if best.is_none_or(|b| d2 < b.0) {
+                best = Some((d2, r, c));
+            }
+        }
+    }
+    best
+}
+
+/// Keeps only the `known` cells (explored and free) of an object goal's disc, if it has any;
+/// returns whether it had. Unknown cells are free to the planner, and the disc around an object
+/// against a wall reaches through it: the agent then went round the building to reach the far
+/// side of the wall.
+fn keep_known_goal_cells(mask: &mut [u8], known: impl Fn(usize) -> bool) -> bool {
+    if !(0..mask.len()).any(|i| mask[i] != 0 && known(i)) {
+        return false;
+    }
+    for (i, m) in mask.iter_mut().enumerate() {
+        if !known(i) {
+            *m = 0;
+        }
+    }
+    true
+}
+
+/// Free cells this far from a blocked goal still stand in for it, metres.
+const BLOCKED_GOAL_REACH_M: f32 = 1.0;
+
+/// Replaces `mask` by the `free` cells within [`BLOCKED_GOAL_REACH_M`] of world (x, y) that are
+/// nearest to it (within one cell of the nearest); returns how many. Leaves `mask` alone when
+/// there are none.
+fn nearest_free(
+    mask: &mut [u8],
+    free: impl Fn(usize) -> bool,
+    map: &MapView,
+    x: f32,
+    y: f32,
+) -> usize {
+    let (cx, cy) = map.to_cells(x, y);
+    let rc = BLOCKED_GOAL_REACH_M / map.resolution_m;
+    let ((r0, r1), (c0, c1)) = cell_box(map, cx, cy, rc);
+    let d2 = |r: usize, c: usize| {
+        let (dx, dy) = (c as f32 + 0.5 - cx, r as f32 + 0.5 - cy);
+        dx * dx + dy * dy
+    };
+    let mut best = f32::INFINITY;
+    for r in r0..r1 {
+        for c in c0..c1 {
+            if free(r * map.cols + c) && d2(r, c) <= rc * rc {
+                best = best.min(d2(r, c));
+            }
+        }
+    }
+    if !best.is_finite() {
+        return 0;
+    }
+    let limit = (best.sqrt() + 1.0).powi(2).min(rc * rc);
+    mask.fill(0);
+    let mut n = 0;
+    for r in r0..r1 {
+        for c in c0..c1 {
+            if free(r * map.cols + c) && d2(r, c) <= limit {
+                mask[r * map.cols + c] = 1;
+                n += 1;
+            }
+        }
+    }
+    n
+}
+
+/// The rows and columns (half-open ranges) of the square of half side `rc` cells around cell
+/// coordinates (cx, cy), clipped to the map.
+fn cell_box(map: &MapView, cx: f32, cy: f32, rc: f32) -> ((usize, usize), (usize, usize)) {
+    (
+        (
+            (cy - rc).floor().max(0.0) as usize,
+            ((cy + rc).ceil().max(0.0) as usize).min(map.rows),
+        ),
+        (
+            (cx - rc).floor().max(0.0) as usize,
+            ((cx + rc).ceil().max(0.0) as usize).min(map.cols),
+        ),
+    )
+}
+
+/// Sets the cells within `radius` of world (x, y); returns how many are inside the map.
+pub(crate) fn disc(mask: &mut [u8], map: &MapView, x: f32, y: f32, radius: f32) -> usize {
+    let (cx, cy) = map.to_cells(x, y);
+    let rc = radius / map.resolution_m;
+    let ((r0, r1), (c0, c1)) = cell_box(map, cx, cy, rc);
+    let mut n = 0;
+    for r in r0..r1 {
+        for c in c0..c1 {
+            let (dx, dy) = (c as f32 + 0.5 - cx, r as f32 + 0.5 - cy);
+            if dx * dx + dy * dy <= rc * rc {
+                mask[r * map.cols + c] = 1;
+                n += 1;
+            }
+        }
+    }
+    n
+}
