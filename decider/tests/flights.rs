@@ -2,7 +2,8 @@
 //! entrance, and whether it goes up or down, seen from either floor.
 
 use mfnp_decider::inter_floor::Direction;
-use mfnp_decider::process::map_features::{stair_region, MapWindow, Way};
+use mfnp_decider::process::map_features::{stair_region, MapWindow};
+use mfnp_decider::process::way::Way;
 use mfnp_decider::Point2;
 use mfnp_shared::category::STAIRS;
 use mfnp_shared::msg::{stair_height_code, CH_TAG_STAIR_HEIGHT};

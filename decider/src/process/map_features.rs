@@ -5,6 +5,7 @@ use mfnp_shared::category;
 use mfnp_shared::msg::CH_TAG_STAIR_HEIGHT;
 
 use super::flights::{self, Axis};
+use super::way::Way;
 use crate::inter_floor::{Direction, StairRegion};
 use crate::Point2;
 
@@ -70,22 +71,6 @@ pub fn target_cells(
         }
     }
     best.map(|(_, p)| (n, p))
-}
-
-/// Which flights the policy will take.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Way {
-    Any,
-    /// One going this way if mapped, else any.
-    Rather(Direction),
-    /// Only one going this way.
-    Only(Direction),
-}
-
-impl Way {
-    fn allows(self, d: Direction) -> bool {
-        !matches!(self, Way::Only(w) if w != d)
-    }
 }
 
 /// The flights in the window, each with its entry and direction read off the stair heights;

@@ -11,9 +11,8 @@ use mfnp_shared::msg::{
     GOAL_STAIRS_TRAVERSE,
 };
 
-use super::map_features::{
-    mapped_flights, region_among, surroundings, target_cells, MapWindow, Way,
-};
+use super::map_features::{mapped_flights, region_among, surroundings, target_cells, MapWindow};
+use super::way;
 use crate::candidates::{Candidate, CandidateSelector, LlmPick, Selection, SelectorConfig};
 use crate::inter_floor::{
     Direction, FloorGoal, FloorObservation, FloorState, InterFloor, InterFloorConfig,
@@ -187,18 +186,6 @@ pub fn seen_on_floor(summary: &MapSummary) -> CategorySet {
     )
 }
 
-/// The way to floors not visited yet, when only one way is new: down if every other floor
-/// visited is above this one, up if every one is below.
-fn unvisited_direction(visited_z: &[f32], z: f32) -> Option<Direction> {
-    let above = visited_z.iter().any(|&v| v > z + 1.0);
-    let below = visited_z.iter().any(|&v| v < z - 1.0);
-    match (above, below) {
-        (true, false) => Some(Direction::Down),
-        (false, true) => Some(Direction::Up),
-        _ => None,
-    }
-}
-
 fn event(kind: EventKind, values: &[f32], text: impl Into<String>) -> EventOut {
     let mut v = [0.0; 8];
     for (d, s) in v.iter_mut().zip(values) {
@@ -332,24 +319,23 @@ impl Policy {
         let found = mapped_flights(&inp.map, self.cfg.min_points);
         let has = |d: Direction| found.iter().flatten().any(|f| f.direction == d);
         let top_floor = has(Direction::Down) && !has(Direction::Up);
-        // On the way to a flight: that flight's way. Else floors not visited yet first; else,
-        // with the LLM term on, the target's usual floor (the floor prior), and no flight the
-        // other way.
-        let floor_reasoning = self.cfg.stair.terms.llm;
-        let way = match (
-            self.inter.state(),
-            unvisited_direction(&self.visited_z, inp.floor_z),
-        ) {
-            (FloorState::GoingToStairs { region, .. }, _) => Way::Only(region.direction),
-            (_, Some(d)) => Way::Rather(d),
-            (_, None) => match floor_reasoning
-                .then(|| crate::floor_prior::way_to_usual_floor(inp.target, seen, top_floor))
-                .flatten()
-            {
-                Some(d) => Way::Only(d),
-                None => Way::Any,
-            },
+        let on_the_way = match self.inter.state() {
+            FloorState::GoingToStairs { region, .. } => Some(region.direction),
+            _ => None,
         };
+        // The floor prior is part of the LLM term (off in the `mfnp-no-llm` ablation).
+        let usual = self
+            .cfg
+            .stair
+            .terms
+            .llm
+            .then(|| crate::floor_prior::way_to_usual_floor(inp.target, seen, top_floor))
+            .flatten();
+        let way = way::choose(
+            on_the_way,
+            way::unvisited_direction(&self.visited_z, inp.floor_z),
+            usual,
+        );
         let region = region_among(
             &inp.map,
             found.as_deref(),
@@ -624,22 +610,5 @@ impl Policy {
             vlm_check,
             llm_candidates,
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_unvisited_way_is_preferred_only_when_there_is_one() {
-        // Start floor only: no preference.
-        assert_eq!(unvisited_direction(&[0.0], 0.0), None);
-        // Came down from 2.9 m: prefer going further down.
-        assert_eq!(unvisited_direction(&[2.9, 0.0], 0.0), Some(Direction::Down));
-        // Came up from -2.9 m: prefer up.
-        assert_eq!(unvisited_direction(&[-2.9, 0.0], 0.0), Some(Direction::Up));
-        // Floors above and below seen: both ways are known.
-        assert_eq!(unvisited_direction(&[-2.9, 0.0, 2.9], 0.0), None);
     }
 }

@@ -1,0 +1,76 @@
+//! Which way to take a flight: the one under way, else towards floors not visited yet, else
+//! towards the target's usual floor (the floor prior), else any.
+
+use crate::inter_floor::Direction;
+
+/// Which flights the policy will take.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Way {
+    Any,
+    /// One going this way if mapped, else any.
+    Rather(Direction),
+    /// Only one going this way.
+    Only(Direction),
+}
+
+impl Way {
+    pub(super) fn allows(self, d: Direction) -> bool {
+        !matches!(self, Way::Only(w) if w != d)
+    }
+}
+
+/// The way to floors not visited yet, when only one way is new: down if every other floor
+/// visited is above this one, up if every one is below.
+pub(super) fn unvisited_direction(visited_z: &[f32], z: f32) -> Option<Direction> {
+    let above = visited_z.iter().any(|&v| v > z + 1.0);
+    let below = visited_z.iter().any(|&v| v < z - 1.0);
+    match (above, below) {
+        (true, false) => Some(Direction::Down),
+        (false, true) => Some(Direction::Up),
+        _ => None,
+    }
+}
+
+/// `on_the_way`: the direction of the flight being walked to; `unvisited`: from
+/// [`unvisited_direction`]; `usual`: the way to the target's usual floor, if the prior is on.
+/// Only the prior's way refuses flights the other way: the target is probably not there.
+pub(super) fn choose(
+    on_the_way: Option<Direction>,
+    unvisited: Option<Direction>,
+    usual: Option<Direction>,
+) -> Way {
+    match (on_the_way, unvisited, usual) {
+        (Some(d), _, _) => Way::Only(d),
+        (None, Some(d), _) => Way::Rather(d),
+        (None, None, Some(d)) => Way::Only(d),
+        (None, None, None) => Way::Any,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_unvisited_way_is_preferred_only_when_there_is_one() {
+        // Start floor only: no preference.
+        assert_eq!(unvisited_direction(&[0.0], 0.0), None);
+        // Came down from 2.9 m: prefer going further down.
+        assert_eq!(unvisited_direction(&[2.9, 0.0], 0.0), Some(Direction::Down));
+        // Came up from -2.9 m: prefer up.
+        assert_eq!(unvisited_direction(&[-2.9, 0.0], 0.0), Some(Direction::Up));
+        // Floors above and below seen: both ways are known.
+        assert_eq!(unvisited_direction(&[-2.9, 0.0, 2.9], 0.0), None);
+    }
+
+    #[test]
+    fn the_flight_under_way_then_unvisited_floors_then_the_prior() {
+        use Direction::{Down, Up};
+        assert_eq!(choose(Some(Up), Some(Down), Some(Down)), Way::Only(Up));
+        assert_eq!(choose(None, Some(Down), Some(Up)), Way::Rather(Down));
+        assert_eq!(choose(None, None, Some(Up)), Way::Only(Up));
+        assert_eq!(choose(None, None, None), Way::Any);
+        assert!(Way::Only(Up).allows(Up) && !Way::Only(Up).allows(Down));
+        assert!(Way::Rather(Up).allows(Down) && Way::Any.allows(Down));
+    }
+}
