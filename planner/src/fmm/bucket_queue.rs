@@ -1,126 +1,99 @@
-//! Exact two-level bucket queue for fast marching.
+//! Untidy bucket queue for fast marching (Yatziv, Bartesaghi & Sapiro 2006), O(1) per operation.
 //!
-//! Keys fall into buckets of width 1/32 cell on a ring (8-cell horizon; FMM only pushes keys
-//! within ~1.5 cells of the front). Only the current bucket is kept ordered, in a small binary
-//! heap, so pops are exact while most pushes are an O(1) append. Ring entries carry no key:
-//! when a bucket becomes current the live key is read back from the field, so a cell whose
-//! tentative value drops inside the same bucket needs no second entry.
+//! Keys fall into buckets of width 1/256 cell on a ring. Inside a bucket cells come out first in,
+//! first out, not sorted. That costs almost nothing here: a neighbour whose value is within one
+//! bucket below a cell's changes that cell's eikonal solution by O(width^2) (the quadratic's
+//! root is tangent to the one-axis answer where the second axis starts to count).
+//!
+//! Each bucket is an intrusive circular doubly linked list threaded through one array indexed by
+//! cell, so a cell sits in at most one bucket: a decrease-key is an unlink and a link, and no
+//! stale entry is ever popped. Cells not in any list point at a dummy node, so unlinking needs no
+//! branch on whether the cell was queued.
 
-use std::cmp::Reverse;
-use std::collections::BinaryHeap;
-
+/// Buckets per cell of distance.
 const INV_WIDTH: f32 = 256.0;
+/// Ring length: 8 cells of horizon. A marching update lies at most ~1 cell beyond the value
+/// being frozen, so the ring never wraps onto live buckets.
 const RING: usize = 2048;
 
-#[derive(Debug)]
+#[derive(Debug, Default)]
 pub struct BucketQueue {
-    ring: Vec<Vec<u32>>,
+    /// `[prev, next]` per node: cells first, then one head node per ring slot, then the dummy.
+    links: Vec<[u32; 2]>,
     /// Absolute index of the current bucket.
     cur: u64,
-    /// Entries of buckets <= cur, ordered by `key bits << 32 | item` (non-negative f32 bits sort
-    /// as the floats do), one integer compare per heap step.
-    small: BinaryHeap<Reverse<u64>>,
-    in_ring: usize,
-    scratch: Vec<u32>,
-}
-
-impl Default for BucketQueue {
-    fn default() -> Self {
-        Self {
-            ring: (0..RING).map(|_| Vec::new()).collect(),
-            cur: 0,
-            small: BinaryHeap::new(),
-            in_ring: 0,
-            scratch: Vec::new(),
-        }
-    }
+    /// Cells in the queue.
+    len: usize,
+    heads: usize,
+    dummy: u32,
 }
 
 /// Bucket of a non-negative key.
 #[inline(always)]
-pub fn bucket(v: f32) -> u64 {
+fn bucket(v: f32) -> u64 {
     // Via i32: one truncating convert (f32 -> u64 is a slow path on x86-64). Saturates at
-    // 2^31 buckets = 67 M cells of distance, far beyond any map.
+    // 2^31 buckets = 8 M cells of distance, far beyond any map.
     (v * INV_WIDTH) as i32 as u64
 }
 
-#[inline(always)]
-fn pack(v: f32, item: u32) -> u64 {
-    ((v.to_bits() as u64) << 32) | item as u64
-}
-
 impl BucketQueue {
-    /// Empty the queue, keeping allocations.
-    pub fn clear(&mut self) {
-        for b in &mut self.ring {
-            b.clear();
+    /// Empty the queue for `cells` items (ids `0..cells`), keeping allocations.
+    pub fn reset(&mut self, cells: usize) {
+        self.heads = cells;
+        self.dummy = (cells + RING) as u32;
+        let d = self.dummy;
+        self.links.clear();
+        self.links.resize(cells + RING + 1, [d, d]);
+        for h in 0..RING {
+            let h = (cells + h) as u32;
+            self.links[h as usize] = [h, h];
         }
-        self.small.clear();
         self.cur = 0;
-        self.in_ring = 0;
-    }
-
-    /// Insert `item` with key `v`. `old` is its previous tentative key (+inf if none): when it
-    /// falls in the same future bucket the existing ring entry already covers the new key.
-    #[inline(always)]
-    pub fn push(&mut self, v: f32, item: u32, old: f32) {
-        let b = bucket(v);
-        if b <= self.cur {
-            self.small.push(Reverse(pack(v, item)));
-        } else if old == f32::INFINITY || bucket(old) != b {
-            self.ring_insert(b, item);
-        }
+        self.len = 0;
     }
 
     #[inline(always)]
-    fn ring_insert(&mut self, b: u64, item: u32) {
-        // Guard: a key past the horizon is parked at the horizon and re-filed when drained.
-        let b = b.min(self.cur + RING as u64 - 1);
-        self.ring[(b % RING as u64) as usize].push(item);
-        self.in_ring += 1;
+    fn head(&self, b: u64) -> usize {
+        self.heads + (b as usize & (RING - 1))
     }
 
-    /// Pop the smallest live entry. `live(item)` returns the item's current key, or `None`
-    /// when the entry is stale (already final).
-    #[inline]
-    pub fn pop(&mut self, live: impl Fn(u32) -> Option<f32>) -> Option<(f32, u32)> {
-        loop {
-            if let Some(Reverse(e)) = self.small.pop() {
-                return Some((f32::from_bits((e >> 32) as u32), e as u32));
-            }
-            if self.in_ring == 0 {
-                return None;
-            }
-            self.advance(&live);
+    #[inline(always)]
+    fn unlink(&mut self, c: usize) {
+        let [p, n] = self.links[c];
+        self.links[p as usize][1] = n;
+        self.links[n as usize][0] = p;
+    }
+
+    /// Queue `item` with key `v`, moving it if it is queued already.
+    #[inline(always)]
+    pub fn push(&mut self, v: f32, item: u32) {
+        let c = item as usize;
+        self.len += usize::from(self.links[c][1] == self.dummy);
+        self.unlink(c);
+        // Keys behind the current bucket (rounding) go into it; none reaches the horizon.
+        let b = bucket(v).clamp(self.cur, self.cur + RING as u64 - 1);
+        let h = self.head(b);
+        let tail = self.links[h][0];
+        self.links[tail as usize][1] = item;
+        self.links[c] = [tail, h as u32];
+        self.links[h][0] = item;
+    }
+
+    /// Take the oldest cell of the lowest non-empty bucket.
+    #[inline(always)]
+    pub fn pop(&mut self) -> Option<u32> {
+        if self.len == 0 {
+            return None;
         }
-    }
-
-    /// Move to the next non-empty bucket and load its live entries into the ordered heap.
-    fn advance(&mut self, live: &impl Fn(u32) -> Option<f32>) {
         loop {
+            let h = self.head(self.cur);
+            let c = self.links[h][1];
+            if c as usize != h {
+                self.unlink(c as usize);
+                self.len -= 1;
+                return Some(c);
+            }
             self.cur += 1;
-            let slot = (self.cur % RING as u64) as usize;
-            if self.ring[slot].is_empty() {
-                continue;
-            }
-            std::mem::swap(&mut self.scratch, &mut self.ring[slot]);
-            self.in_ring -= self.scratch.len();
-            let items = std::mem::take(&mut self.scratch);
-            for &item in &items {
-                if let Some(v) = live(item) {
-                    let b = bucket(v);
-                    if b <= self.cur {
-                        self.small.push(Reverse(pack(v, item)));
-                    } else {
-                        self.ring_insert(b, item);
-                    }
-                }
-            }
-            self.scratch = items;
-            self.scratch.clear();
-            if !self.small.is_empty() || self.in_ring == 0 {
-                return;
-            }
         }
     }
 }
@@ -129,15 +102,34 @@ impl BucketQueue {
 mod tests {
     use super::*;
 
+    fn drain(q: &mut BucketQueue) -> Vec<u32> {
+        std::iter::from_fn(|| q.pop()).collect()
+    }
+
     #[test]
-    fn exact_order() {
-        let keys = [3.0f32, 1.0, 1.01, 0.0, 7.25, 1.005];
+    fn ordered_across_buckets_fifo_within() {
         let mut q = BucketQueue::default();
-        for (i, &k) in keys.iter().enumerate() {
-            q.push(k, i as u32, f32::INFINITY);
+        q.reset(8);
+        // 1.0 and 1.001 share a bucket (width 1/256): first in, first out.
+        for (i, k) in [3.0f32, 1.001, 1.0, 0.0, 7.25, 1.5].into_iter().enumerate() {
+            q.push(k, i as u32);
         }
-        let live = |i: u32| Some(keys[i as usize]);
-        let got: Vec<f32> = std::iter::from_fn(|| q.pop(live).map(|e| e.0)).collect();
-        assert_eq!(got, vec![0.0, 1.0, 1.005, 1.01, 3.0, 7.25]);
+        assert_eq!(drain(&mut q), vec![3, 1, 2, 5, 0, 4]);
+    }
+
+    #[test]
+    fn decrease_key_moves_the_cell() {
+        let mut q = BucketQueue::default();
+        q.reset(4);
+        q.push(5.0, 0);
+        q.push(3.0, 1);
+        q.push(2.0, 0);
+        q.push(2.5, 1);
+        assert_eq!(drain(&mut q), vec![0, 1]);
+        assert_eq!(q.pop(), None);
+        // Reuse after draining, and after a reset with items still queued.
+        q.push(1.0, 2);
+        q.reset(4);
+        assert_eq!(q.pop(), None);
     }
 }

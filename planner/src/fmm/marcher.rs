@@ -160,7 +160,7 @@ impl FastMarcher {
                 *t = if f > 0 { -INF } else { INF };
             }
         }
-        self.queue.clear();
+        self.queue.reset(total);
         Ok(())
     }
 
@@ -168,7 +168,7 @@ impl FastMarcher {
         let p = self.pidx(r, c);
         if self.d[p].to_bits() != (-0.0f32).to_bits() {
             self.d[p] = -0.0;
-            self.queue.push(0.0, p as u32, INF);
+            self.queue.push(0.0, p as u32);
         }
     }
 
@@ -188,7 +188,7 @@ impl FastMarcher {
         let x = self.d[n];
         if t < -x {
             self.d[n] = -t;
-            self.queue.push(t, n as u32, -x);
+            self.queue.push(t, n as u32);
             *pushes += 1;
         }
     }
@@ -222,20 +222,10 @@ impl FastMarcher {
             ..SolveStats::default()
         };
         let mut pushes = seeded;
-        loop {
-            let d = &self.d;
-            let live = |i: u32| {
-                let x = d[i as usize];
-                x.is_sign_negative().then_some(-x)
-            };
-            let Some((v, p)) = self.queue.pop(live) else {
-                break;
-            };
+        while let Some(p) = self.queue.pop() {
             let p = p as usize;
-            let x = self.d[p];
-            if !x.is_sign_negative() || -x != v {
-                continue; // stale: the cell is final or its key has changed since
-            }
+            // Queued cells hold their tentative value negated, and none is queued twice.
+            let v = -self.d[p];
             if v > limit {
                 stats.hit_limit = true;
                 break;

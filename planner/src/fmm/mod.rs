@@ -12,11 +12,14 @@
 //! mean 0.006 cells); everywhere else the two agree to f32 rounding.
 //!
 //! Speed structure: one padded f32 state array (sign bit = not final, no bounds checks), an
-//! exact two-level bucket queue (O(1) pushes, a small heap for the current 1/32-cell
-//! bucket), decrease-only lazy deletion, and the "jump" re-solve of scikit-fmm reduced to
-//! ties (the only case where it can change anything). Measured and dropped on this host:
-//! a radix heap (slower), an untidy O(1) bucket queue (same speed), branch-free and 4-lane
-//! stencils (1.5-2x slower), separate known/tentative arrays (same speed).
+//! untidy bucket queue (Yatziv et al.: buckets of 1/256 cell, first in first out inside one,
+//! intrusive linked lists so a cell is queued once and nothing stale is popped), and the "jump"
+//! re-solve of scikit-fmm reduced to ties (the only case where it can change anything).
+//! Measured on this host: the untidy queue is 1.35x faster than the exact two-level queue it
+//! replaced (a ring of vectors with a small heap for the current bucket: half the branch
+//! mispredictions), with the same accuracy against scikit-fmm. Measured and dropped: a radix
+//! heap (slower), branch-free and 4-lane stencils (1.2-2x slower), separate known/tentative
+//! arrays (same speed), wider buckets (1/64, 1/32 cell: same speed).
 
 mod bucket_queue;
 mod marcher;
