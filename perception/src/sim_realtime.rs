@@ -22,6 +22,9 @@ pub struct SimRealtime {
     period_ns: u64,
     next_ns: u64,
     seq: u64,
+    step_ns: u64,
+    /// When the first frame went out: steps count from there.
+    start_ns: Option<u64>,
 }
 
 impl SimRealtime {
@@ -43,6 +46,8 @@ impl SimRealtime {
             period_ns: (1e9 / cfg.sim.frame_rate_hz as f64) as u64,
             next_ns: 0,
             seq: 0,
+            step_ns: u64::from(cfg.task.realtime_step_ms) * 1_000_000,
+            start_ns: None,
             world,
             emulator,
         })
@@ -58,9 +63,10 @@ impl FrameSource for SimRealtime {
         let agent = self.emulator.agent().ok_or("the Go1 emulator stopped")?;
         let pose = agent.camera_pose();
         self.seq += 1;
+        let start = *self.start_ns.get_or_insert(now_ns);
         let episode = EpisodeStep {
             episode_id: 1,
-            step: self.seq as u32,
+            step: realtime_step(now_ns.saturating_sub(start), self.step_ns),
             frame_seq: self.seq,
             target_category: self.target,
             _pad: [0; 7],
@@ -91,8 +97,31 @@ impl FrameSource for SimRealtime {
     }
 }
 
+/// The step a frame `elapsed_ns` after the first belongs to: 1, 2, ... one per `step_ns`.
+fn realtime_step(elapsed_ns: u64, step_ns: u64) -> u32 {
+    (elapsed_ns / step_ns.max(1))
+        .saturating_add(1)
+        .min(u32::MAX as u64) as u32
+}
+
 impl Drop for SimRealtime {
     fn drop(&mut self) {
         tracing::info!(stats = ?self.emulator.stats(), "Go1 emulator");
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::realtime_step;
+
+    #[test]
+    fn steps_follow_wall_time_not_frames() {
+        let ms = 1_000_000;
+        assert_eq!(realtime_step(0, 400 * ms), 1);
+        // Four frames at 10 Hz share the first step.
+        assert_eq!(realtime_step(399 * ms, 400 * ms), 1);
+        assert_eq!(realtime_step(400 * ms, 400 * ms), 2);
+        assert_eq!(realtime_step(200_000 * ms, 400 * ms), 501);
+        assert_eq!(realtime_step(u64::MAX, 1), u32::MAX);
     }
 }

@@ -163,7 +163,11 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
             }
         }
         if let Some(w) = &llm_floor {
-            if step % FLOOR_QUERY_EVERY == 0 && s.stairs_cells > 0 {
+            // In real time several frames share a step: ask once per step.
+            if step % FLOOR_QUERY_EVERY == 0
+                && s.stairs_cells > 0
+                && pending_floor_query != epoch_state
+            {
                 pending_floor_query = epoch_state;
                 let seen = policy::seen_on_floor(&s);
                 let ctx = prompts::FloorContext {

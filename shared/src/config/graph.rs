@@ -70,6 +70,11 @@ pub struct TaskConfig {
     pub target: String,
     /// Episode length T in steps.
     pub max_steps: u32,
+    /// Real-time mode: the wall time one step stands for. Lockstep steps are Habitat actions
+    /// (0.25 m or 30 degrees); at the Go1's trot speed one action takes about 400 ms. Counting
+    /// real-time steps at that pace, not per camera frame, gives the step-counted windows
+    /// (re-planning, free exploration, the stair window, T) the same meaning in both modes.
+    pub realtime_step_ms: u32,
 }
 
 impl Default for TaskConfig {
@@ -77,6 +82,7 @@ impl Default for TaskConfig {
         Self {
             target: "bed".into(),
             max_steps: 500,
+            realtime_step_ms: 400,
         }
     }
 }
@@ -91,6 +97,9 @@ impl TaskConfig {
         }
         if self.max_steps == 0 || self.max_steps > 100_000 {
             p.add("task.max_steps", "must be 1..=100000");
+        }
+        if !(10..=10_000).contains(&self.realtime_step_ms) {
+            p.add("task.realtime_step_ms", "must be 10..=10000");
         }
     }
 
