@@ -96,6 +96,10 @@ pub struct StairPolicyConfig {
     pub sure_first: u32,
     /// No floor change while `t >= T - no_change_last`.
     pub no_change_last: u32,
+    /// ... or, with a sure P_LLM, while `t >= T - sure_last`: staying on a floor the target is
+    /// surely not on wastes the rest of the episode, so a second change (the target two floors
+    /// away) may still start.
+    pub sure_last: u32,
     /// w1..w4: time, objects, stagnation (1 - E_t), LLM.
     pub weights: [f32; 4],
     /// Change floor when N >= threshold.
@@ -116,6 +120,7 @@ impl Default for StairPolicyConfig {
             sure_p: 0.8,
             sure_first: 50,
             no_change_last: 200,
+            sure_last: 200,
             weights: [0.25; 4],
             threshold: 0.6,
             terms: TermSwitches::default(),
@@ -201,14 +206,17 @@ impl StairPolicyConfig {
 
     /// [`Self::in_window`] given P_LLM (`None`: the LLM term is off).
     pub fn in_window_with(&self, step: u32, p_llm: Option<f32>) -> Gate {
-        let first = if p_llm.is_some_and(|p| p >= self.sure_p) {
-            self.sure_first.min(self.no_change_first)
+        let (first, last) = if p_llm.is_some_and(|p| p >= self.sure_p) {
+            (
+                self.sure_first.min(self.no_change_first),
+                self.sure_last.min(self.no_change_last),
+            )
         } else {
-            self.no_change_first
+            (self.no_change_first, self.no_change_last)
         };
         if step < first {
             Gate::TooEarly
-        } else if step >= self.episode_steps.saturating_sub(self.no_change_last) {
+        } else if step >= self.episode_steps.saturating_sub(last) {
             Gate::TooLate
         } else {
             Gate::Open

@@ -83,6 +83,25 @@ fn a_sure_p_opens_the_window_early_unless_the_llm_term_is_off() {
 }
 
 #[test]
+fn a_sure_p_may_close_the_window_later() {
+    let c = StairPolicyConfig {
+        sure_last: 100,
+        ..StairPolicyConfig::default()
+    };
+    assert!(c.evaluate(&inputs(300)).change_floor, "P = 1.0 >= sure_p");
+    assert!(c.evaluate(&inputs(399)).change_floor);
+    assert_eq!(c.evaluate(&inputs(400)).gate, Gate::TooLate);
+    // An unsure P keeps the usual end.
+    assert_eq!(c.evaluate(&unsure(300)).gate, Gate::TooLate);
+    // sure_last never closes the window earlier than no_change_last does.
+    let odd = StairPolicyConfig {
+        sure_last: 300,
+        ..c
+    };
+    assert!(odd.evaluate(&inputs(250)).change_floor);
+}
+
+#[test]
 fn each_term() {
     let c = StairPolicyConfig {
         normalize: false,

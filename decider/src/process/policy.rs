@@ -53,6 +53,7 @@ impl PolicyConfig {
             no_change_first: s.min_step,
             sure_p: s.sure_p,
             sure_first: s.sure_min_step,
+            sure_last: s.sure_margin_end,
             no_change_last: s.margin_end,
             weights: [s.w_time, s.w_objects, s.w_explored, s.w_llm],
             threshold: s.threshold,

@@ -57,9 +57,11 @@ pub struct StairPolicyConfig {
     pub min_step: u32,
     pub margin_end: u32,
     /// A P_LLM of at least `sure_p` (an answer, or the floor prior knowing that the target's
-    /// usual floor is another one) opens the window at `sure_min_step` instead of `min_step`.
+    /// usual floor is another one) opens the window at `sure_min_step` instead of `min_step`,
+    /// and closes it `sure_margin_end` steps before the end instead of `margin_end`.
     pub sure_p: f32,
     pub sure_min_step: u32,
+    pub sure_margin_end: u32,
     /// Window of the explored-area growth E_t.
     pub growth_window: u32,
     /// Give up a floor change after this many steps and cool down.
@@ -79,6 +81,7 @@ impl Default for StairPolicyConfig {
             margin_end: 200,
             sure_p: 0.8,
             sure_min_step: 50,
+            sure_margin_end: 200,
             growth_window: 10,
             timeout_steps: 200,
             cooldown_steps: 50,
