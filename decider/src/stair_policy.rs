@@ -120,7 +120,7 @@ impl Default for StairPolicyConfig {
             sure_p: 0.8,
             sure_first: 50,
             no_change_last: 200,
-            sure_last: 200,
+            sure_last: 100,
             weights: [0.25; 4],
             threshold: 0.6,
             terms: TermSwitches::default(),

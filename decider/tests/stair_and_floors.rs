@@ -64,8 +64,6 @@ fn a_sure_p_opens_the_window_early_unless_the_llm_term_is_off() {
     assert_eq!(c.evaluate(&inputs(49)).gate, Gate::TooEarly);
     assert!(c.evaluate(&inputs(50)).change_floor, "P = 1.0 >= sure_p");
     assert_eq!(c.evaluate(&unsure(50)).gate, Gate::TooEarly);
-    // The end of the window does not move.
-    assert_eq!(c.evaluate(&inputs(300)).gate, Gate::TooLate);
     // Ablated LLM term: P says nothing, about the window either.
     let no_llm = StairPolicyConfig {
         terms: TermSwitches {
@@ -83,11 +81,9 @@ fn a_sure_p_opens_the_window_early_unless_the_llm_term_is_off() {
 }
 
 #[test]
-fn a_sure_p_may_close_the_window_later() {
-    let c = StairPolicyConfig {
-        sure_last: 100,
-        ..StairPolicyConfig::default()
-    };
+fn a_sure_p_closes_the_window_later() {
+    let c = StairPolicyConfig::default();
+    assert_eq!(c.sure_last, 100);
     assert!(c.evaluate(&inputs(300)).change_floor, "P = 1.0 >= sure_p");
     assert!(c.evaluate(&inputs(399)).change_floor);
     assert_eq!(c.evaluate(&inputs(400)).gate, Gate::TooLate);

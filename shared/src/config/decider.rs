@@ -81,7 +81,7 @@ impl Default for StairPolicyConfig {
             margin_end: 200,
             sure_p: 0.8,
             sure_min_step: 50,
-            sure_margin_end: 200,
+            sure_margin_end: 100,
             growth_window: 10,
             timeout_steps: 200,
             cooldown_steps: 50,

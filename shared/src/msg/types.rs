@@ -63,7 +63,8 @@ impl From<CameraPoseMsg> for CameraPose {
 pub struct EpisodeStep {
     /// 0 when not running an episode (real robot).
     pub episode_id: u32,
-    /// Step index within the episode (lockstep) or frame count (real time).
+    /// Step index within the episode: the action count in lockstep; in real time one step per
+    /// `task.realtime_step_ms` of wall time since the first frame (frames share steps).
     pub step: u32,
     /// Sequence number of the camera frame this message derives from.
     pub frame_seq: u64,
