@@ -401,7 +401,26 @@ pub fn descent_path_point(
     start: (isize, isize),
     n: usize,
 ) -> (isize, isize) {
+    descent_path_point_seen_from(field, trav, start, n, None)
+}
+
+/// [`descent_path_point`], stopping before the first path cell that cannot be reached in a
+/// straight line from `eye` (x, y in cells): a lookahead behind a corner would point the robot
+/// at the corner, and the safety check would then hold it there for good. The first path cell
+/// is kept even when hidden, so that the robot still turns the right way.
+pub fn descent_path_point_seen_from(
+    field: &FastMarcher,
+    trav: &[u8],
+    start: (isize, isize),
+    n: usize,
+    eye: Option<(f32, f32)>,
+) -> (isize, isize) {
     let (rows, cols) = (field.rows(), field.cols());
+    let seen = |(r, c): (isize, isize)| {
+        eye.is_none_or(|(x, y)| {
+            segment_clear(trav, rows, cols, x, y, c as f32 + 0.5, r as f32 + 0.5)
+        })
+    };
     let mut cur = start;
     let mut v = field.distance(cur.0, cur.1);
     let mut len = 0.0f32;
@@ -424,6 +443,9 @@ pub fn descent_path_point(
             }
         }
         let Some((w, cell, step)) = next else { break };
+        if len > 0.0 && !seen(cell) {
+            break;
+        }
         cur = cell;
         v = w;
         len += step;
@@ -451,7 +473,8 @@ pub fn velocity_command(
         cmd.reached = true;
         return cmd;
     }
-    let (lr, lc) = descent_path_point(field, trav, cell, p.lookahead_cells);
+    let (lr, lc) =
+        descent_path_point_seen_from(field, trav, cell, p.lookahead_cells, Some((pose.x, pose.y)));
     let (tx, ty) = (lc as f32 + 0.5, lr as f32 + 0.5);
     cmd.lookahead = Some((tx, ty));
     let err = wrap((ty - pose.y).atan2(tx - pose.x) - pose.heading);
@@ -461,16 +484,29 @@ pub fn velocity_command(
         let ramp = (dist_m / p.slow_radius_m.max(1e-3)).min(1.0);
         cmd.vx = (limits.vx_max * err.cos() * ramp).clamp(limits.vx_min.max(0.0), limits.vx_max);
     }
-    // Safety: the straight motion held for the horizon must stay in free cells.
+    // Safety: the straight motion held for the horizon must stay in free cells. Near a corner
+    // a slower command may still pass where the full speed would not.
     let (s, c) = pose.heading.sin_cos();
     let k = p.safety_horizon_s / p.cell_size_m;
-    let (dx, dy) = ((cmd.vx * c - cmd.vy * s) * k, (cmd.vx * s + cmd.vy * c) * k);
-    if (cmd.vx != 0.0 || cmd.vy != 0.0)
-        && !segment_clear(trav, rows, cols, pose.x, pose.y, pose.x + dx, pose.y + dy)
-    {
-        cmd.vx = 0.0;
-        cmd.vy = 0.0;
-        cmd.blocked = true;
+    if cmd.vx != 0.0 || cmd.vy != 0.0 {
+        let clear = |f: f32| {
+            let (dx, dy) = (
+                (cmd.vx * c - cmd.vy * s) * k * f,
+                (cmd.vx * s + cmd.vy * c) * k * f,
+            );
+            segment_clear(trav, rows, cols, pose.x, pose.y, pose.x + dx, pose.y + dy)
+        };
+        match [1.0, 0.5, 0.25].into_iter().find(|&f| clear(f)) {
+            Some(f) => {
+                cmd.vx *= f;
+                cmd.vy *= f;
+            }
+            _ => {
+                cmd.vx = 0.0;
+                cmd.vy = 0.0;
+                cmd.blocked = true;
+            }
+        }
     }
     cmd.vy = cmd.vy.clamp(-limits.vy_max, limits.vy_max);
     cmd

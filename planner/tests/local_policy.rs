@@ -444,3 +444,56 @@ fn clearance_cost_steers_short_term_goals_off_walls() {
         stg_row(1.0)
     );
 }
+
+/// Integrates velocity commands at 50 Hz on `trav` from `pose` until the goal is reached or
+/// `secs` pass; returns the final command's `reached` and the pose.
+fn pursue(trav: &[u8], goal: (usize, usize), mut pose: Pose2, secs: f32) -> (bool, Pose2) {
+    let mut fm = FastMarcher::new();
+    fm.solve(
+        trav,
+        ROWS,
+        COLS,
+        Sources::Cells(&[goal]),
+        &SolveOptions::default(),
+    )
+    .unwrap();
+    let p = PursuitParams::default();
+    let dt = 0.02;
+    for _ in 0..(secs / dt) as usize {
+        let cmd = velocity_command(&fm, trav, pose, &VelocityLimits::TROT, &p);
+        if cmd.reached {
+            return (true, pose);
+        }
+        let (s, c) = pose.heading.sin_cos();
+        let k = dt / p.cell_size_m;
+        pose.x += (cmd.vx * c - cmd.vy * s) * k;
+        pose.y += (cmd.vx * s + cmd.vy * c) * k;
+        pose.heading = wrap(pose.heading + cmd.yaw_rate * dt);
+        let cell = pose.cell();
+        assert!(
+            trav[cell.0 as usize * COLS + cell.1 as usize] > 0,
+            "entered a blocked cell at {pose:?}"
+        );
+    }
+    (false, pose)
+}
+
+#[test]
+fn the_pursuit_rounds_a_corner_it_stands_next_to() {
+    // An L-shaped corridor 8 cells wide: along row 20..28 to column 48, then down column
+    // 40..48. The robot stands one cell from the inner corner (row 27, column 39) facing the
+    // lookahead beyond it; the straight line there cuts the corner.
+    let mut trav = vec![0u8; ROWS * COLS];
+    for r in 0..ROWS {
+        for c in 0..COLS {
+            let across = (20..28).contains(&r) && (5..48).contains(&c);
+            let down = (40..48).contains(&c) && (20..90).contains(&r);
+            trav[r * COLS + c] = u8::from(across || down);
+        }
+    }
+    for (x, y, heading) in [(38.5, 26.5, 0.6), (38.0, 27.5, 0.9), (30.0, 24.0, 0.0)] {
+        let start = Pose2 { x, y, heading };
+        let (reached, end) = pursue(&trav, (80, 44), start, 60.0);
+        assert!(reached, "from {start:?} stopped at {end:?}");
+    }
+}
