@@ -4,7 +4,9 @@
 //! walking robot has no such event: it keeps trotting against a chair leg that the map does not
 //! show. This monitor compares what the planner asked for with what the pose did over a window:
 //! forward commands held for `window_s` with less than `min_progress_m` of displacement mean
-//! stuck. Then it asks the caller to mark a block ahead as blocked (the re-planned field goes
+//! stuck, and so is a pursuit that keeps its translation suppressed (`blocked`: every way on
+//! is into a blocked cell) for a whole window, which would otherwise hold the dog still for
+//! good. Then it asks the caller to mark a block ahead as blocked (the re-planned field goes
 //! around it), backs off if the cells behind are free, turns away (alternating sides), and
 //! hands control back. After `max_escapes` escapes without real progress it gives up and holds
 //! still until the goal changes, so the decider can choose another one. It never wipes the map.
@@ -166,7 +168,10 @@ impl StuckMonitor {
             }
             Phase::Tracking if !walking => self.samples.clear(),
             Phase::Tracking => {
-                let asked = wanted.vx >= p.min_cmd_speed;
+                // Held blocked on a path counts as asked to move: the pursuit wants to go and
+                // cannot. (Without a path there is nothing ahead to mark.)
+                let held = wanted.blocked && wanted.lookahead.is_some();
+                let asked = wanted.vx >= p.min_cmd_speed || held;
                 self.samples.push_back((now_ns, x, y, asked));
                 let window = secs(p.window_s);
                 while self.samples.len() > 1 && now_ns.saturating_sub(self.samples[1].0) >= window {

@@ -91,6 +91,40 @@ fn pinned_robot_backs_off_turns_and_resumes() {
 }
 
 #[test]
+fn held_blocked_for_a_window_escapes_too() {
+    let p = StuckParams::default();
+    let mut m = StuckMonitor::new(p);
+    let blocked = VelocityCommand {
+        blocked: true,
+        lookahead: Some((45.0, 40.0)),
+        ..VelocityCommand::default()
+    };
+    let mut t = 0;
+    let outs: Vec<_> = (0..200)
+        .map(|_| {
+            t += 20 * MS;
+            m.step(t, 2.0, 2.0, blocked, || true, true)
+        })
+        .collect();
+    let first = outs
+        .iter()
+        .position(|o| o.mark_ahead)
+        .expect("stuck detected");
+    assert!(first as f32 * 0.02 >= p.window_s - 0.05);
+    assert!(outs[first + 1].cmd.vx < 0.0, "backs off");
+    // Blocked without a path (no lookahead) is not stuck: there is nothing ahead to mark.
+    let mut m = StuckMonitor::new(p);
+    let no_path = VelocityCommand {
+        blocked: true,
+        ..VelocityCommand::default()
+    };
+    for _ in 0..200 {
+        t += 20 * MS;
+        assert!(!m.step(t, 2.0, 2.0, no_path, || true, true).mark_ahead);
+    }
+}
+
+#[test]
 fn escapes_alternate_sides_and_give_up_after_the_bound() {
     let p = StuckParams::default();
     let mut m = StuckMonitor::new(p);
