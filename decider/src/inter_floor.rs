@@ -3,8 +3,11 @@
 //! Exploring -> GoingToStairs -> Climbing | Descending -> ArrivedNewFloor -> Exploring.
 //! On entering the flight it asks the mapper to dilate the entrance behind the robot and mark it
 //! as obstacle (so the new floor's frontier search does not send it straight back) and heads for
-//! the far end. If the whole manoeuvre takes longer than `timeout_steps`, it gives up, goes back
-//! to exploring and switches the stair policy off for `cooldown_steps`.
+//! the far end. If reaching the flight takes longer than `timeout_steps`, or the flight itself
+//! longer than `climb_timeout_steps` once on it, it gives up, goes back to exploring and switches
+//! the stair policy off for `cooldown_steps`. (MFNP counts one budget for both; the head of a
+//! flight down is often on the far side of its well, and a long way round then used the budget
+//! up with the robot on the stairs.)
 //! Pure: the step index comes in with every update; every transition is an [`InterFloorEvent`].
 
 use serde::{Deserialize, Serialize};
@@ -30,8 +33,10 @@ pub struct StairRegion {
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct InterFloorConfig {
-    /// Give up a floor change after this many steps (MFNP: 200).
+    /// Give up a floor change not on the flight after this many steps (MFNP: 200).
     pub timeout_steps: u32,
+    /// ... or this many steps after stepping onto it.
+    pub climb_timeout_steps: u32,
     /// Stair policy disabled for this many steps after a timeout.
     pub cooldown_steps: u32,
     /// Stair policy disabled for this many steps after arriving, so the robot explores the new
@@ -45,6 +50,7 @@ impl Default for InterFloorConfig {
     fn default() -> Self {
         Self {
             timeout_steps: 200,
+            climb_timeout_steps: 100,
             cooldown_steps: 100,
             settle_steps: 50,
             block_radius_m: 0.6,
@@ -250,10 +256,12 @@ impl InterFloor {
                 from_floor,
                 region,
             } => {
-                if self.timed_out(step, since) {
+                if self.timed_out(step, since, self.cfg.timeout_steps) {
                     return FloorGoal::Explore;
                 }
                 if obs.on_stairs {
+                    // The flight gets a budget of its own from here.
+                    let since = step;
                     self.state = match region.direction {
                         Direction::Up => FloorState::Climbing {
                             since,
@@ -294,7 +302,7 @@ impl InterFloor {
                 from_floor,
                 region,
             } => {
-                if self.timed_out(step, since) {
+                if self.timed_out(step, since, self.cfg.climb_timeout_steps) {
                     return FloorGoal::Explore;
                 }
                 if obs.floor != from_floor && !obs.on_stairs {
@@ -314,9 +322,9 @@ impl InterFloor {
         }
     }
 
-    fn timed_out(&mut self, step: u32, since: u32) -> bool {
+    fn timed_out(&mut self, step: u32, since: u32, budget: u32) -> bool {
         let elapsed = step.saturating_sub(since);
-        if elapsed < self.cfg.timeout_steps {
+        if elapsed < budget {
             return false;
         }
         let cooldown_until = step.saturating_add(self.cfg.cooldown_steps);

@@ -299,29 +299,30 @@ fn timeout_resets_and_cools_down() {
     let mut m = InterFloor::new(cfg);
     assert!(m.request_floor_change(100, 0, region(Direction::Up)));
     m.update(obs(150, 0, false));
-    m.update(obs(160, 0, true)); // climbing, but never arrives
+    // Reached the flight at 290, 190 steps after the decision: the climb has its own 100 steps.
+    m.update(obs(290, 0, true)); // climbing, but never arrives
     assert_eq!(
-        m.update(obs(299, 0, true)),
+        m.update(obs(389, 0, true)),
         FloorGoal::StairFarEnd(Point2::new(7.0, 0.0))
     );
-    assert_eq!(m.update(obs(300, 0, true)), FloorGoal::Explore);
+    assert_eq!(m.update(obs(390, 0, true)), FloorGoal::Explore);
     assert_eq!(m.state(), FloorState::Exploring);
     let ev = kinds(&mut m);
     assert_eq!(
         ev.last(),
         Some(&(
-            300,
+            390,
             EventKind::TimedOut {
-                elapsed: 200,
-                cooldown_until: 330
+                elapsed: 100,
+                cooldown_until: 420
             }
         ))
     );
-    assert!(!m.stair_policy_enabled(329));
-    assert!(!m.request_floor_change(310, 0, region(Direction::Up)));
-    assert_eq!(kinds(&mut m), vec![(310, EventKind::Refused)]);
-    assert!(m.stair_policy_enabled(330));
-    assert!(m.request_floor_change(330, 0, region(Direction::Up)));
+    assert!(!m.stair_policy_enabled(419));
+    assert!(!m.request_floor_change(400, 0, region(Direction::Up)));
+    assert_eq!(kinds(&mut m), vec![(400, EventKind::Refused)]);
+    assert!(m.stair_policy_enabled(420));
+    assert!(m.request_floor_change(420, 0, region(Direction::Up)));
 }
 
 #[test]

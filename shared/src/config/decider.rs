@@ -64,8 +64,10 @@ pub struct StairPolicyConfig {
     pub sure_margin_end: u32,
     /// Window of the explored-area growth E_t.
     pub growth_window: u32,
-    /// Give up a floor change after this many steps and cool down.
+    /// Give up a floor change after this many steps and cool down ...
     pub timeout_steps: u32,
+    /// ... or after this many steps on the flight (counted from stepping onto it).
+    pub climb_timeout_steps: u32,
     pub cooldown_steps: u32,
 }
 
@@ -84,6 +86,7 @@ impl Default for StairPolicyConfig {
             sure_margin_end: 100,
             growth_window: 10,
             timeout_steps: 200,
+            climb_timeout_steps: 100,
             cooldown_steps: 50,
         }
     }
@@ -178,6 +181,9 @@ impl DeciderConfig {
         p.range("decider.stair.sure_p", s.sure_p as f64, 0.0, 1.0);
         if s.growth_window == 0 {
             p.add("decider.stair.growth_window", "must be >= 1");
+        }
+        if s.climb_timeout_steps == 0 {
+            p.add("decider.stair.climb_timeout_steps", "must be >= 1");
         }
         if s.timeout_steps == 0 {
             p.add("decider.stair.timeout_steps", "must be >= 1");
