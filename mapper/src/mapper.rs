@@ -82,6 +82,8 @@ pub struct Mapper {
     crossed: Vec<u32>,
     stair_scratch: StairScratch,
     growth: Growth,
+    /// The episode step of the next update, when the caller knows it (see `set_step`).
+    step: Option<u32>,
     summary: MapSummary,
     agent_rc: (f32, f32),
     rejected_poses: u64,
@@ -107,6 +109,7 @@ impl Mapper {
                 params.floor_confirm_updates,
             ),
             growth: Growth::new(params.growth_window),
+            step: None,
             crossed: vec![0; params.categories.len() + 1],
             channels,
             lut,
@@ -200,6 +203,12 @@ impl Mapper {
         let (ox, oy) = self.origin?;
         let res = self.params.resolution_m;
         Some((ox + (col + 0.5) * res, oy + (row + 0.5) * res))
+    }
+
+    /// The episode step the next updates belong to. E_t then counts steps, not updates: in
+    /// real time several camera frames share a step.
+    pub fn set_step(&mut self, step: u32) {
+        self.step = Some(step);
     }
 
     /// Maps one frame seen from `pose`. Errors leave the map unchanged.
@@ -394,7 +403,7 @@ impl Mapper {
     fn fill_summary(&mut self, floor_changed: bool, pixels: PixelCounts) {
         let f = &self.floors[self.current];
         let res = self.params.resolution_m;
-        let (growth, span) = self.growth.push(f.explored_cells);
+        let (growth, span) = self.growth.push(f.explored_cells, self.step);
         let s = &mut self.summary;
         s.update += 1;
         s.floor_id = f.id;

@@ -191,6 +191,7 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
             };
             let t0 = now_ns();
             let span = tracing::debug_span!("map_update", frame = h.seq).entered();
+            mapper.set_step(h.episode.step);
             let updated = mapper.update(&f, &CameraPose::from(h.pose));
             drop(span);
             if let Err(e) = updated {
