@@ -7,6 +7,7 @@ mod frontier_dump;
 mod llm_glue;
 pub mod map_features;
 pub mod policy;
+mod policy_config;
 pub mod way;
 
 use std::time::Duration;

@@ -1,0 +1,97 @@
+//! The policy's tunables, read from the shared config: the stair decision, the inter-floor
+//! state machine, candidate selection, target confirmation and frontier extraction.
+
+use mfnp_planner::frontier::FrontierParams;
+use mfnp_shared::config::Config;
+
+use crate::candidates::SelectorConfig;
+use crate::inter_floor::InterFloorConfig;
+use crate::stair_policy::{StairPolicyConfig, TermSwitches};
+use crate::target::TargetConfig;
+
+/// Radius of the stair entrance goal, metres.
+pub(super) const ENTRANCE_RADIUS_M: f32 = 0.3;
+
+#[derive(Debug, Clone)]
+pub struct PolicyConfig {
+    pub stair_policy: bool,
+    pub stair: StairPolicyConfig,
+    pub inter: InterFloorConfig,
+    pub selector: SelectorConfig,
+    pub target: TargetConfig,
+    pub frontier: FrontierParams,
+    pub replan_every: u32,
+    /// Points a semantic cell needs to count (the mapper keeps raw counts).
+    pub min_points: u8,
+    pub object_radius_m: f32,
+    pub explore_radius_m: f32,
+    /// Half size of the square around a candidate whose objects and explored share are read
+    /// (L3MVN's 80 x 80 cells = 4 m).
+    pub surroundings_half: usize,
+    /// The agent is at a stair entrance within this distance of it: the entrance radius plus
+    /// the planner's stop radius (it counts a goal reached that far outside the goal disc and
+    /// then only turns) plus 0.1 m. A tighter test left agents turning at the entrance until the
+    /// floor change timed out.
+    pub entrance_reached_m: f32,
+}
+
+impl PolicyConfig {
+    pub fn from_config(cfg: &Config, vlm: bool) -> Self {
+        let d = &cfg.decider;
+        let s = &d.stair;
+        let stair = StairPolicyConfig {
+            episode_steps: cfg.task.max_steps,
+            no_change_first: s.min_step,
+            sure_p: s.sure_p,
+            sure_first: s.sure_min_step,
+            sure_last: s.sure_margin_end,
+            no_change_last: s.margin_end,
+            weights: [s.w_time, s.w_objects, s.w_explored, s.w_llm],
+            threshold: s.threshold,
+            terms: TermSwitches {
+                time: s.w_time > 0.0,
+                objects: s.w_objects > 0.0,
+                stagnation: s.w_explored > 0.0,
+                llm: s.w_llm > 0.0,
+            },
+            ..StairPolicyConfig::default()
+        };
+        let target = TargetConfig {
+            min_cells: d.min_target_cells,
+            beta: d.beta,
+            threshold: d.confirm_threshold,
+            // Without a VLM there is nothing to wait for: decide on the segmentation at once.
+            vlm_wait_steps: if vlm {
+                TargetConfig::default().vlm_wait_steps
+            } else {
+                0
+            },
+            ..TargetConfig::default()
+        };
+        Self {
+            stair_policy: d.stair_policy,
+            stair,
+            inter: InterFloorConfig {
+                timeout_steps: s.timeout_steps,
+                climb_timeout_steps: s.climb_timeout_steps,
+                cooldown_steps: s.cooldown_steps,
+                ..InterFloorConfig::default()
+            },
+            selector: SelectorConfig::default(),
+            target,
+            frontier: FrontierParams {
+                alpha: d.alpha,
+                cell_size_m: cfg.mapper.resolution_m,
+                obstacle_radius: ((cfg.planner.robot_radius_m) / cfg.mapper.resolution_m).round()
+                    as usize,
+                ..FrontierParams::default()
+            },
+            replan_every: d.replan_every,
+            min_points: 1,
+            object_radius_m: 0.5,
+            explore_radius_m: 0.4,
+            surroundings_half: 40,
+            entrance_reached_m: ENTRANCE_RADIUS_M + cfg.planner.stop_radius_m + 0.1,
+        }
+    }
+}
