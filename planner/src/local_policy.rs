@@ -501,7 +501,7 @@ pub fn velocity_command(
                 cmd.vx *= f;
                 cmd.vy *= f;
             }
-            _ => {
+            None => {
                 cmd.vx = 0.0;
                 cmd.vy = 0.0;
                 cmd.blocked = true;
