@@ -7,8 +7,10 @@
 //!
 //! Each bucket is an intrusive circular doubly linked list threaded through one array indexed by
 //! cell, so a cell sits in at most one bucket: a decrease-key is an unlink and a link, and no
-//! stale entry is ever popped. Cells not in any list point at a dummy node, so unlinking needs no
-//! branch on whether the cell was queued.
+//! stale entry is ever popped. The caller says whether the cell is queued (the marching state
+//! knows); a cell that is not unlinks a dummy node instead, so there is no branch on it, and
+//! cell nodes need no initialising: a reset touches the ring's heads only, which matters for
+//! the planner's many short solves that stop at the agent's cell.
 
 /// Buckets per cell of distance.
 const INV_WIDTH: f32 = 256.0;
@@ -37,16 +39,16 @@ fn bucket(v: f32) -> u64 {
 }
 
 impl BucketQueue {
-    /// Empty the queue for `cells` items (ids `0..cells`), keeping allocations.
+    /// Empty the queue for `cells` items (ids `0..cells`), keeping allocations. Cell nodes keep
+    /// whatever they held: one is read only after the push that writes it.
     pub fn reset(&mut self, cells: usize) {
         self.heads = cells;
         self.dummy = (cells + RING) as u32;
-        let d = self.dummy;
-        self.links.clear();
-        self.links.resize(cells + RING + 1, [d, d]);
-        for h in 0..RING {
-            let h = (cells + h) as u32;
-            self.links[h as usize] = [h, h];
+        if self.links.len() < cells + RING + 1 {
+            self.links.resize(cells + RING + 1, [0, 0]);
+        }
+        for h in cells..=cells + RING {
+            self.links[h] = [h as u32, h as u32];
         }
         self.cur = 0;
         self.len = 0;
@@ -64,12 +66,12 @@ impl BucketQueue {
         self.links[n as usize][0] = p;
     }
 
-    /// Queue `item` with key `v`, moving it if it is queued already.
+    /// Queue `item` with key `v`; `queued` says whether it is queued already (then it moves).
     #[inline(always)]
-    pub fn push(&mut self, v: f32, item: u32) {
+    pub fn push(&mut self, v: f32, item: u32, queued: bool) {
         let c = item as usize;
-        self.len += usize::from(self.links[c][1] == self.dummy);
-        self.unlink(c);
+        self.len += usize::from(!queued);
+        self.unlink(if queued { c } else { self.dummy as usize });
         // Keys behind the current bucket (rounding) go into it; none reaches the horizon.
         let b = bucket(v).clamp(self.cur, self.cur + RING as u64 - 1);
         let h = self.head(b);
@@ -112,7 +114,7 @@ mod tests {
         q.reset(8);
         // 1.0 and 1.001 share a bucket (width 1/256): first in, first out.
         for (i, k) in [3.0f32, 1.001, 1.0, 0.0, 7.25, 1.5].into_iter().enumerate() {
-            q.push(k, i as u32);
+            q.push(k, i as u32, false);
         }
         assert_eq!(drain(&mut q), vec![3, 1, 2, 5, 0, 4]);
     }
@@ -121,14 +123,14 @@ mod tests {
     fn decrease_key_moves_the_cell() {
         let mut q = BucketQueue::default();
         q.reset(4);
-        q.push(5.0, 0);
-        q.push(3.0, 1);
-        q.push(2.0, 0);
-        q.push(2.5, 1);
+        q.push(5.0, 0, false);
+        q.push(3.0, 1, false);
+        q.push(2.0, 0, true);
+        q.push(2.5, 1, true);
         assert_eq!(drain(&mut q), vec![0, 1]);
         assert_eq!(q.pop(), None);
         // Reuse after draining, and after a reset with items still queued.
-        q.push(1.0, 2);
+        q.push(1.0, 2, false);
         q.reset(4);
         assert_eq!(q.pop(), None);
     }

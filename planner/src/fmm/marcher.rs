@@ -168,7 +168,8 @@ impl FastMarcher {
         let p = self.pidx(r, c);
         if self.d[p].to_bits() != (-0.0f32).to_bits() {
             self.d[p] = -0.0;
-            self.queue.push(0.0, p as u32);
+            // Before the run nothing is queued.
+            self.queue.push(0.0, p as u32, false);
         }
     }
 
@@ -188,7 +189,8 @@ impl FastMarcher {
         let x = self.d[n];
         if t < -x {
             self.d[n] = -t;
-            self.queue.push(t, n as u32);
+            // Far cells hold -inf; a finite negative value is a queued tentative one.
+            self.queue.push(t, n as u32, x != -INF);
             *pushes += 1;
         }
     }
