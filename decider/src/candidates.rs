@@ -145,6 +145,11 @@ impl CandidateSelector {
         }
     }
 
+    /// The spot whose repeated selection started the free exploration under way.
+    pub fn stuck_at(&self) -> Option<Point2> {
+        self.stuck_at
+    }
+
     pub fn config(&self) -> &SelectorConfig {
         &self.cfg
     }

@@ -9,6 +9,7 @@
 //! * [`growth`]: E_t from the explored-area history.
 //! * [`inter_floor`]: the state machine that goes up or down a flight of stairs.
 //! * [`candidates`]: frontier choice, >90 % exclusion, repeated-selection detection.
+//! * [`spent`]: frontier goals that going there did not clear.
 //! * [`target`]: target evidence + VLM double-check fusion.
 //! * [`prior`]: the hand-written object co-occurrence prior (not an LLM).
 //! * [`floor_prior`]: the hand-written floor prior: a target's usual floor, the current one's kind.
@@ -21,6 +22,7 @@ pub mod inter_floor;
 pub mod llm;
 pub mod prior;
 pub mod process;
+pub mod spent;
 pub mod stair_policy;
 pub mod target;
 

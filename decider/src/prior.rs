@@ -30,9 +30,21 @@ const AFFINITY: [[u8; NUM_OBJECTS]; NUM_TARGETS] = [
     ], // sofa
 ];
 
+/// Affinity of anything but stairs for stairs as the search target: furniture marks a room, and
+/// rooms are where a stair search ends (stairs are reached from halls and landings).
+const STAIRS_FURNISHED: f32 = 0.05;
+
 /// Affinity in [0, 1] of `object` (a category id) for `target` (a category id). Unknown or
-/// non-target ids give 0.
+/// non-target ids give 0. Stairs are a target too (the search for a way to another floor): stair
+/// evidence has affinity 1 for them, every object [`STAIRS_FURNISHED`].
 pub fn affinity(target: u8, object: u8) -> f32 {
+    if target == category::STAIRS {
+        return if object == category::STAIRS {
+            1.0
+        } else {
+            STAIRS_FURNISHED
+        };
+    }
     let (Some(t), Some(o)) = (
         category::object_index(target),
         category::object_index(object),
@@ -85,4 +97,22 @@ pub fn floor_change_prior(target: u8, seen_on_floor: CategorySet) -> f32 {
         return 0.5;
     }
     0.3 + 0.4 * (seen / total)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const SINK: u8 = category::OBJECT_BASE + 7;
+
+    #[test]
+    fn stair_evidence_outranks_a_bare_place_and_a_room_for_the_stair_search() {
+        let stairs = place_score(category::STAIRS, &[(SINK, 9), (category::STAIRS, 3)], 0.15);
+        let bare = place_score(category::STAIRS, &[], 0.15);
+        let room = place_score(category::STAIRS, &[(SINK, 9)], 0.15);
+        assert_eq!(stairs, 1.0);
+        assert!(bare > room, "{bare} vs {room}");
+        // Stair evidence says nothing about a bed.
+        assert_eq!(affinity(category::OBJECT_BASE + 1, category::STAIRS), 0.0);
+    }
 }

@@ -216,12 +216,14 @@ fn axis_region(
 }
 
 /// Objects (id, cells) and the explored fraction in a square of `half` cells around (r, c).
+/// With `with_stairs`, stair evidence counts as an object too (the search for stairs).
 pub fn surroundings(
     w: &MapWindow,
     r: usize,
     c: usize,
     half: usize,
     min_points: u8,
+    with_stairs: bool,
 ) -> (Vec<(u8, u32)>, f32) {
     let (r0, r1) = (r.saturating_sub(half), (r + half + 1).min(w.rows));
     let (c0, c1) = (c.saturating_sub(half), (c + half + 1).min(w.cols));
@@ -237,7 +239,7 @@ pub fn surroundings(
     let mut objects = Vec::new();
     for ch in 4..w.channels.min(w.channel_ids.len()) {
         let id = w.channel_ids[ch];
-        if category::object_index(id).is_none() {
+        if category::object_index(id).is_none() && !(with_stairs && id == category::STAIRS) {
             continue;
         }
         let plane = w.plane(ch);

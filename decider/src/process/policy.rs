@@ -16,7 +16,8 @@ use super::policy_config::ENTRANCE_RADIUS_M;
 use super::way;
 use crate::candidates::{Candidate, CandidateSelector, LlmPick, Selection};
 use crate::inter_floor::{Direction, FloorGoal, FloorObservation, FloorState, InterFloor};
-use crate::stair_policy::{CategorySet, PSource, StairInputs};
+use crate::spent::SpentGoals;
+use crate::stair_policy::{CategorySet, Gate, PSource, StairInputs};
 use crate::target::{TargetDetector, TargetEvent, TargetEvidence, TargetState};
 use crate::Point2;
 
@@ -65,6 +66,11 @@ pub struct Policy {
     detector: TargetDetector,
     inter: InterFloor,
     selector: CandidateSelector,
+    /// Exploration goals that going there did not clear.
+    spent: SpentGoals,
+    /// The stair decision wants another floor and no flight is mapped here: frontiers are ranked
+    /// for finding stairs, not the target.
+    seek_stairs: bool,
     scratch: FrontierScratch,
     episode: u32,
     explore_goal: Option<Point2>,
@@ -119,6 +125,8 @@ impl Policy {
             detector: TargetDetector::new(cfg.target.clone()),
             inter: InterFloor::new(cfg.inter.clone()),
             selector: CandidateSelector::new(cfg.selector.clone()),
+            spent: SpentGoals::new(cfg.spent),
+            seek_stairs: false,
             scratch: FrontierScratch::default(),
             cfg,
             episode: u32::MAX,
@@ -325,6 +333,8 @@ impl Policy {
         }
 
         // 3. The stair decision (MFNP's N), only with stairs mapped on this floor.
+        let seeking = self.seek_stairs;
+        self.seek_stairs = false;
         if self.cfg.stair_policy && self.inter.stair_policy_enabled(step) {
             let (p_llm, p_source) = match self.llm_floor_p {
                 Some(p) => (p, PSource::Llm),
@@ -333,7 +343,7 @@ impl Policy {
                     PSource::Prior,
                 ),
             };
-            let decision = self.cfg.stair.evaluate(&StairInputs {
+            let inputs = StairInputs {
                 step,
                 stairs_mapped: region.is_some(),
                 enabled: true,
@@ -341,7 +351,28 @@ impl Policy {
                 explored_growth: Some(inp.summary.explored_growth.clamp(0.0, 1.0)),
                 p_llm,
                 p_source,
-            });
+            };
+            let decision = self.cfg.stair.evaluate(&inputs);
+            // Would the decision fire if there were stairs? Then finding them is the job now.
+            self.seek_stairs = self.cfg.seek_stairs
+                && decision.gate == Gate::NoStairs
+                && self
+                    .cfg
+                    .stair
+                    .evaluate(&StairInputs {
+                        stairs_mapped: true,
+                        ..inputs
+                    })
+                    .change_floor;
+            if self.seek_stairs != seeking {
+                tracing::debug!(
+                    step,
+                    floor = inp.floor,
+                    seek = self.seek_stairs,
+                    n = decision.terms.n,
+                    "stair search"
+                );
+            }
             if step.is_multiple_of(10) {
                 let t = &decision.terms;
                 tracing::debug!(step, gate = ?decision.gate, n = t.n, f_t = t.f_t, objects = t.objects_seen, e_t = t.e_t, p = t.p_llm, "stair check");
@@ -377,9 +408,14 @@ impl Policy {
 
         // 4. Exploration: frontier candidates, > 90 % explored excluded, LLM or prior ranking.
         let due = self.explore_goal.is_none_or(|g| g.dist(inp.agent) < 0.6)
-            || step.saturating_sub(self.goal_step) >= self.cfg.replan_every;
+            || step.saturating_sub(self.goal_step) >= self.cfg.replan_every
+            || (self.seek_stairs && !seeking);
         if due {
+            if self.spent.review(inp.floor, inp.agent) {
+                tracing::debug!(step, floor = inp.floor, goal = ?self.explore_goal, "exploration goal spent");
+            }
             self.explore_goal = self.pick_frontier(inp, &mut llm_candidates);
+            self.spent.hold(inp.floor, self.explore_goal, inp.agent);
             self.goal_step = step;
         }
         let goal = match self.explore_goal {
@@ -441,10 +477,13 @@ impl Policy {
             "frontiers"
         );
         super::frontier_dump::write(inp, agent, &self.scratch.frontier, &res);
-        let cands: Vec<Candidate> = res
-            .candidates
-            .iter()
-            .enumerate()
+        let keep = self.spent.keep(
+            inp.floor,
+            res.candidates.iter().map(|c| w.world(c.row, c.col)),
+        );
+        let cands: Vec<Candidate> = keep
+            .into_iter()
+            .map(|i| (i, &res.candidates[i]))
             .map(|(i, c)| {
                 let (objects, explored_fraction) = surroundings(
                     w,
@@ -452,6 +491,7 @@ impl Policy {
                     c.col,
                     self.cfg.surroundings_half,
                     self.cfg.min_points,
+                    self.seek_stairs,
                 );
                 Candidate {
                     id: i as u32,
@@ -463,12 +503,24 @@ impl Policy {
             })
             .collect();
         self.set_id += 1;
-        let pick = self.llm_pick.take();
+        // The LLM is asked where the target is; while seeking stairs its answer is beside the point.
+        let pick = self.llm_pick.take().filter(|_| !self.seek_stairs);
+        let wanted = if self.seek_stairs {
+            category::STAIRS
+        } else {
+            inp.target
+        };
+        let triggers = self.selector.free_explore_triggers;
         let sel = self
             .selector
-            .select(inp.step, inp.agent, inp.target, self.set_id, &cands, pick);
+            .select(inp.step, inp.agent, wanted, self.set_id, &cands, pick);
+        if self.selector.free_explore_triggers > triggers {
+            if let Some(p) = self.selector.stuck_at() {
+                self.spent.spend(inp.floor, p);
+            }
+        }
         let best_by_score = cands.first().map(|c| c.point);
-        if !cands.is_empty() {
+        if !cands.is_empty() && !self.seek_stairs {
             *llm_out = Some((self.set_id, cands));
         }
         match sel {

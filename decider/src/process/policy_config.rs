@@ -6,6 +6,7 @@ use mfnp_shared::config::Config;
 
 use crate::candidates::SelectorConfig;
 use crate::inter_floor::InterFloorConfig;
+use crate::spent::SpentConfig;
 use crate::stair_policy::{StairPolicyConfig, TermSwitches};
 use crate::target::TargetConfig;
 
@@ -18,6 +19,10 @@ pub struct PolicyConfig {
     pub stair: StairPolicyConfig,
     pub inter: InterFloorConfig,
     pub selector: SelectorConfig,
+    /// `None`: spent goals are not tracked.
+    pub spent: Option<SpentConfig>,
+    /// Rank frontiers for stairs while leaving is wanted and no flight is mapped.
+    pub seek_stairs: bool,
     pub target: TargetConfig,
     pub frontier: FrontierParams,
     pub replan_every: u32,
@@ -78,6 +83,8 @@ impl PolicyConfig {
                 ..InterFloorConfig::default()
             },
             selector: SelectorConfig::default(),
+            spent: d.spent_goals.then(SpentConfig::default),
+            seek_stairs: d.seek_stairs,
             target,
             frontier: FrontierParams {
                 alpha: d.alpha,

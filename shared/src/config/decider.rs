@@ -15,6 +15,12 @@ pub struct DeciderConfig {
     pub alpha: f32,
     /// Re-select the exploration goal every N steps.
     pub replan_every: u32,
+    /// Drop frontier goals that going there did not clear: reached twice, or held for a
+    /// re-plan window without a forward step (`decider/src/spent.rs`).
+    pub spent_goals: bool,
+    /// When the stair decision would fire but no flight is mapped on this floor, rank frontiers
+    /// for finding stairs (near stair evidence first, rooms last) instead of for the target.
+    pub seek_stairs: bool,
     /// Weight of the segmentation in C = beta * P_seg + (1 - beta) * P_vlm.
     pub beta: f32,
     /// Accept a detection when C reaches this.
@@ -32,6 +38,8 @@ impl Default for DeciderConfig {
             stair: StairPolicyConfig::default(),
             alpha: 5.0,
             replan_every: 10,
+            spent_goals: true,
+            seek_stairs: true,
             beta: 0.5,
             confirm_threshold: 0.6,
             min_target_cells: 4,

@@ -1,0 +1,101 @@
+//! The stair search: when the stair decision wants another floor but no flight is mapped, the
+//! policy ranks frontiers for stairs. A synthetic floor: explored free floor with an unexplored
+//! strip west (near the agent, a sink beside it) and one east (farther, a few stair cells seen
+//! beside it at one height: the edge of a flight, too little to be told apart as one).
+
+use mfnp_decider::process::map_features::MapWindow;
+use mfnp_decider::process::policy::{Policy, PolicyConfig, StepInput};
+use mfnp_decider::Point2;
+use mfnp_shared::category;
+use mfnp_shared::config::Config;
+use mfnp_shared::msg::{stair_height_code, MapSummary, CH_TAG_STAIR_HEIGHT, GOAL_EXPLORE};
+
+const ROWS: usize = 120;
+const COLS: usize = 160;
+const RES: f32 = 0.05;
+const SINK: u8 = category::OBJECT_BASE + 7;
+const BED: u8 = category::OBJECT_BASE + 1;
+
+struct Floor {
+    cells: Vec<u8>,
+    ids: Vec<u8>,
+}
+
+/// Channels: obstacle, explored, two unused, sink, stairs, stair height.
+fn floor() -> Floor {
+    let n = ROWS * COLS;
+    let ids = vec![0, 0, 0, 0, SINK, category::STAIRS, CH_TAG_STAIR_HEIGHT];
+    let mut cells = vec![0u8; ids.len() * n];
+    for r in 0..ROWS {
+        for c in 30..130 {
+            cells[n + r * COLS + c] = 1;
+        }
+    }
+    for r in 55..65 {
+        for c in 35..40 {
+            cells[4 * n + r * COLS + c] = 9;
+        }
+        for c in 124..129 {
+            cells[5 * n + r * COLS + c] = 9;
+            cells[6 * n + r * COLS + c] = stair_height_code(2.0);
+        }
+    }
+    Floor { cells, ids }
+}
+
+/// Runs the policy to a step well inside the decision window and returns the exploration goal.
+fn explore_goal(seek_stairs: bool) -> Point2 {
+    let mut cfg = Config::default();
+    cfg.decider.seek_stairs = seek_stairs;
+    // Any N fires once the window is open: the test is about what happens without stairs.
+    cfg.decider.stair.threshold = 0.0;
+    let mut policy = Policy::new(PolicyConfig::from_config(&cfg, false));
+    let f = floor();
+    let summary = MapSummary {
+        explored_growth: 0.0,
+        ..MapSummary::default()
+    };
+    let agent = Point2::new(60.5 * RES, 60.5 * RES);
+    let mut goal = None;
+    for step in 290..300 {
+        let out = policy.step(&StepInput {
+            episode_id: 1,
+            step,
+            target: BED,
+            map: MapWindow {
+                cells: &f.cells,
+                rows: ROWS,
+                cols: COLS,
+                channel_ids: &f.ids,
+                channels: f.ids.len(),
+                origin_x: 0.0,
+                origin_y: 0.0,
+                resolution_m: RES,
+            },
+            summary: &summary,
+            floor: 0,
+            floor_z: 0.0,
+            agent,
+            on_stairs: false,
+        });
+        assert_eq!(out.goal.kind, GOAL_EXPLORE, "no flight: never a stair goal");
+        goal = Some(out.goal.point);
+    }
+    goal.unwrap()
+}
+
+#[test]
+fn leaving_wanted_without_a_flight_sends_the_agent_towards_stair_evidence() {
+    let west_edge = 30.0 * RES;
+    let east_edge = 130.0 * RES;
+    let off = explore_goal(false);
+    assert!(
+        (off.x - west_edge).abs() < 0.5,
+        "ranked for the target, the nearer frontier wins: {off:?}"
+    );
+    let on = explore_goal(true);
+    assert!(
+        (on.x - east_edge).abs() < 0.5,
+        "ranked for stairs, the frontier by the stair cells wins: {on:?}"
+    );
+}
