@@ -197,7 +197,15 @@ impl Navigator {
                 }
             }
         }
-        if let Some(avoid) = map.avoid.filter(|a| a.len() == n) {
+        let agent_cell = agent.cell();
+        let agent_rc = (agent_cell.0 >= 0 && agent_cell.1 >= 0)
+            .then_some((agent_cell.0 as usize, agent_cell.1 as usize));
+        // Stairs are kept off so that a flight is not stepped onto from its side; a robot already
+        // on one (a climb that timed out) has to walk off it along the flight.
+        let on_avoided = |a: &[u8]| {
+            agent_rc.is_some_and(|(r, c)| r < map.rows && c < map.cols && a[r * map.cols + c] > 0)
+        };
+        if let Some(avoid) = map.avoid.filter(|a| a.len() == n && !on_avoided(a)) {
             for (m, &a) in self.window_marks.iter_mut().zip(avoid) {
                 *m |= u8::from(a > 0);
             }
@@ -205,9 +213,6 @@ impl Navigator {
         if let Some((bx, by, br)) = goal.block {
             disc(&mut self.window_marks, map, bx, by, br);
         }
-        let agent_cell = agent.cell();
-        let agent_rc = (agent_cell.0 >= 0 && agent_cell.1 >= 0)
-            .then_some((agent_cell.0 as usize, agent_cell.1 as usize));
         if build_traversible(
             &mut self.inflater,
             map.obstacle,

@@ -134,3 +134,43 @@ fn an_unreachable_goal_is_approached_and_not_stopped_at() {
     assert!(x > 3.5 - 0.6, "x = {x}");
     assert!(x < 3.5, "x = {x}");
 }
+
+/// A robot standing on the stairs it keeps off (a climb that timed out at the head of a flight)
+/// walks off them to a goal beyond, instead of turning on the spot on an island of three cells.
+#[test]
+fn a_robot_on_avoided_stairs_walks_off_them() {
+    let obstacle = vec![0u8; N * N];
+    let mut stairs = vec![0u8; N * N];
+    for r in 0..N {
+        for c in 60..80 {
+            stairs[r * N + c] = 3;
+        }
+    }
+    let map = MapView {
+        avoid: Some(&stairs),
+        ..common::open_map(&obstacle, N, N)
+    };
+    let goal = common::goal_at(92.5 * 0.05, 2.5, 0.3);
+    let mut nav = Navigator::new(NavParams::default());
+    let (mut x, y, mut yaw) = (70.5f32 * 0.05, 2.5f32, 0.0f32);
+    let mut reached = false;
+    for step in 0..40 {
+        let out = nav.plan_discrete(&map, &goal, x, y, yaw);
+        assert!(
+            out.decision.distance_cells.is_finite(),
+            "step {step} at x = {x}"
+        );
+        if out.decision.reached {
+            reached = true;
+            break;
+        }
+        match out.action {
+            Action::MoveForward => x += 0.25 * yaw.cos(),
+            Action::TurnLeft => yaw += std::f32::consts::FRAC_PI_6,
+            Action::TurnRight => yaw -= std::f32::consts::FRAC_PI_6,
+            _ => {}
+        }
+    }
+    assert!(reached, "x = {x}");
+    assert!(x > 80.0 * 0.05, "off the stairs: x = {x}");
+}

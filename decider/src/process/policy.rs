@@ -80,7 +80,8 @@ pub struct Policy {
     set_id: u64,
     llm_pick: Option<LlmPick>,
     llm_floor_p: Option<f32>,
-    block: Option<(Point2, f32)>,
+    /// The entrance just taken, kept off while on the flight: (floor, point, radius).
+    block: Option<(i32, Point2, f32)>,
     at_entrance: bool,
     traverse_goal: Option<Point2>,
     flight: Option<(Point2, Point2)>,
@@ -319,7 +320,12 @@ impl Policy {
                     point: goal_point,
                     radius_m: 0.3,
                     stop_at_goal: false,
-                    block: self.block,
+                    // Only in the map of the floor it is on: where a flight ends on the floor
+                    // above can be right over the entrance below (an entry end told wrong).
+                    block: self
+                        .block
+                        .filter(|b| b.0 == inp.floor)
+                        .map(|(_, p, r)| (p, r)),
                     epoch: 0,
                 };
                 return self.finish(goal, events, vlm_check, llm_candidates);
@@ -536,10 +542,12 @@ impl Policy {
         use crate::inter_floor::EventKind as K;
         for ev in self.inter.drain_events() {
             if let K::BlockEntrance {
-                point, radius_m, ..
+                floor,
+                point,
+                radius_m,
             } = ev.kind
             {
-                self.block = Some((point, radius_m));
+                self.block = Some((floor, point, radius_m));
             }
             events.push(event(
                 EventKind::InterFloorTransition,
