@@ -170,3 +170,26 @@ fn measured_direction_overrides_the_floor_guess_and_a_few_cells_that_do_not_rise
     let r = stair_region(&level.window(6), 2, agent, 1, Way::Any).expect("the fallback region");
     assert_eq!(r.direction, Direction::Down);
 }
+
+#[test]
+fn a_flight_seen_in_two_pieces_is_entered_at_the_level_one() {
+    // The foot close by (too short a rise to be a flight on its own) and the head seen far off
+    // at 2.4-2.6 m (not level with the floor anywhere): no flight is told apart, and the guess
+    // from all the cells takes the end nearer the floor's level, not the end with more floor
+    // beyond it (val 00016: the robot was sent to the head, with the corridor beyond it).
+    let mut m = Map::new();
+    m.flight((20, 40), (10, 16), rising_from(10));
+    m.flight((20, 40), (57, 60), |c| 2.4 + 0.1 * (c - 57) as f32);
+    for r in 0..N {
+        for c in 60..N {
+            m.cells[N * N + r * N + c] = 255;
+        }
+    }
+    let agent = Point2::new(x_of(70), x_of(30));
+    let r = stair_region(&m.window(6), 2, agent, 0, Way::Any).expect("the fallback region");
+    assert_eq!(r.direction, Direction::Up);
+    assert!(r.entrance.x < x_of(10), "{:?}", r.entrance);
+    // Without the heights the old guess goes to the end with floor beyond it.
+    let r = stair_region(&m.window(5), 2, agent, 0, Way::Any).expect("the old guess");
+    assert!(r.entrance.x > x_of(60), "{:?}", r.entrance);
+}

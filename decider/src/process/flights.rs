@@ -224,41 +224,70 @@ fn classify(w: &MapWindow, heights: &[u8], members: &[usize]) -> Option<Flight> 
         .map(|&i| stair_height_m(heights[i]).unwrap_or(0.0))
         .collect();
     let axis = Axis::uphill(&pts, &hs)?;
-    let band = END_BAND_M.min((axis.tmax - axis.tmin) / 3.0);
-    let (mut lo, mut hi) = ((0.0f32, 0u32), (0.0f32, 0u32));
-    for (p, &h) in pts.iter().zip(&hs) {
-        let t = axis.proj(p);
-        if t <= axis.tmin + band {
-            lo = (lo.0 + h, lo.1 + 1);
-        }
-        if t >= axis.tmax - band {
-            hi = (hi.0 + h, hi.1 + 1);
-        }
-    }
-    if lo.1 == 0 || hi.1 == 0 {
-        return None;
-    }
-    let (h_lo, h_hi) = (lo.0 / lo.1 as f32, hi.0 / hi.1 as f32);
-    if (h_lo - h_hi).abs() < MIN_RISE_M {
-        return None;
-    }
-    let (entry_sign, h_entry, h_far) = if h_lo.abs() <= h_hi.abs() {
-        (-1.0, h_lo, h_hi)
-    } else {
-        (1.0, h_hi, h_lo)
-    };
-    if h_entry.abs() > LEVEL_M {
+    let ends = Ends::of(&axis, &pts, &hs)?;
+    if ends.h_entry.abs() > LEVEL_M {
         return None;
     }
     Some(Flight {
         axis,
-        entry_sign,
-        direction: if h_far > h_entry {
+        entry_sign: ends.entry_sign,
+        direction: ends.direction(),
+    })
+}
+
+/// The two ends of stair cells along an axis, read off their heights.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Ends {
+    /// -1: the entry is at `tmin`, 1: at `tmax`.
+    pub entry_sign: f32,
+    /// Mean height of the entry end band (the one nearer the floor's level) and of the other.
+    pub h_entry: f32,
+    pub h_far: f32,
+}
+
+impl Ends {
+    /// `None` if an end band is empty or the ends differ by less than [`MIN_RISE_M`].
+    pub fn of(axis: &Axis, pts: &[Point2], hs: &[f32]) -> Option<Ends> {
+        let band = END_BAND_M.min((axis.tmax - axis.tmin) / 3.0);
+        let (mut lo, mut hi) = ((0.0f32, 0u32), (0.0f32, 0u32));
+        for (p, &h) in pts.iter().zip(hs) {
+            let t = axis.proj(p);
+            if t <= axis.tmin + band {
+                lo = (lo.0 + h, lo.1 + 1);
+            }
+            if t >= axis.tmax - band {
+                hi = (hi.0 + h, hi.1 + 1);
+            }
+        }
+        if lo.1 == 0 || hi.1 == 0 {
+            return None;
+        }
+        let (h_lo, h_hi) = (lo.0 / lo.1 as f32, hi.0 / hi.1 as f32);
+        if (h_lo - h_hi).abs() < MIN_RISE_M {
+            return None;
+        }
+        Some(if h_lo.abs() <= h_hi.abs() {
+            Ends {
+                entry_sign: -1.0,
+                h_entry: h_lo,
+                h_far: h_hi,
+            }
+        } else {
+            Ends {
+                entry_sign: 1.0,
+                h_entry: h_hi,
+                h_far: h_lo,
+            }
+        })
+    }
+
+    pub fn direction(&self) -> Direction {
+        if self.h_far > self.h_entry {
             Direction::Up
         } else {
             Direction::Down
-        },
-    })
+        }
+    }
 }
 
 /// The flight to take: one going `prefer` if any, then the one whose entry is nearest.

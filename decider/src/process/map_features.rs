@@ -2,7 +2,7 @@
 //! surroundings of a frontier candidate.
 
 use mfnp_shared::category;
-use mfnp_shared::msg::CH_TAG_STAIR_HEIGHT;
+use mfnp_shared::msg::{stair_height_m, CH_TAG_STAIR_HEIGHT};
 
 use super::flights::{self, Axis};
 use super::way::Way;
@@ -157,10 +157,12 @@ fn region_of(axis: &Axis, entry_sign: f32, direction: Direction) -> StairRegion 
     }
 }
 
-/// The fallback without heights: all stair cells reduced to one principal axis; the entrance is
-/// the axis end that adjoins more explored free floor (the far end of a flight seen from below is
-/// not floor), the nearer one on a tie. The direction is a guess: up from the start floor, down
-/// above it.
+/// The fallback when no flight is told apart: all stair cells reduced to one principal axis.
+/// With heights whose ends differ (a flight seen in pieces: its foot close by, the rest far off
+/// at another height), the entrance is the end nearer the floor's level and the direction is
+/// read off the other. Otherwise the entrance is the axis end that adjoins more explored free
+/// floor (the far end of a flight seen from below is not floor), the nearer one on a tie, and
+/// the direction is a guess: up from the start floor, down above it.
 fn axis_region(
     w: &MapWindow,
     plane: &[u8],
@@ -178,6 +180,21 @@ fn axis_region(
         return None;
     }
     let axis = Axis::of(&pts)?;
+    let heights = w
+        .channel_of(CH_TAG_STAIR_HEIGHT)
+        .map(|ch| w.plane(ch))
+        .filter(|h| h.len() == plane.len());
+    if let Some(heights) = heights {
+        let hs: Vec<f32> = plane
+            .iter()
+            .zip(heights)
+            .filter(|(&v, _)| v >= min_points)
+            .map(|(_, &h)| stair_height_m(h).unwrap_or(0.0))
+            .collect();
+        if let Some(ends) = flights::Ends::of(&axis, &pts, &hs) {
+            return Some(region_of(&axis, ends.entry_sign, ends.direction()));
+        }
+    }
     let (ux, uy) = (axis.ux, axis.uy);
     let (e0, e1) = (axis.at(axis.tmin), axis.at(axis.tmax));
     // Free, explored, non-stair cells just outside each end.
