@@ -1,6 +1,6 @@
 //! Exploration goals that exploring them did not clear, kept out of later picks on their floor.
 //!
-//! Two ways a frontier stays a frontier however often the robot goes there:
+//! Three ways a frontier stays a frontier however often the robot goes there:
 //! * it cannot be seen into from where the robot can stand (the tall end of a flight seen from
 //!   below: the cells behind it are a floor up). The robot reaches it, leaves for another
 //!   frontier, and the nearer one wins again: it walks to and fro between the two for the rest of

@@ -77,13 +77,17 @@ pub fn target_cells(
 /// `None` when the map has no stair channel or no height channel.
 pub(super) fn mapped_flights(w: &MapWindow, min_points: u8) -> Option<Vec<flights::Flight>> {
     let plane = w.plane(w.channel_of(category::STAIRS)?);
-    let heights = w
-        .channel_of(CH_TAG_STAIR_HEIGHT)
-        .map(|ch| w.plane(ch))
-        .filter(|h| h.len() == plane.len())?;
+    let heights = stair_heights(w, plane)?;
     let found = flights::flights(w, plane, heights, min_points);
     tracing::trace!(?found, "flights");
     Some(found)
+}
+
+/// The stair height plane, if the map has one the size of the stair plane.
+fn stair_heights<'a>(w: &MapWindow<'a>, plane: &[u8]) -> Option<&'a [u8]> {
+    w.channel_of(CH_TAG_STAIR_HEIGHT)
+        .map(|ch| w.plane(ch))
+        .filter(|h| h.len() == plane.len())
 }
 
 /// The flight to take, as mapped. With the stair height channel the stair cells are split into
@@ -170,26 +174,21 @@ fn axis_region(
     agent: Point2,
     floor: i32,
 ) -> Option<StairRegion> {
-    let pts: Vec<Point2> = plane
-        .iter()
-        .enumerate()
-        .filter(|(_, &v)| v >= min_points)
-        .map(|(i, _)| w.world(i / w.cols, i % w.cols))
+    let cells: Vec<usize> = (0..plane.len())
+        .filter(|&i| plane[i] >= min_points)
         .collect();
-    if pts.len() < 10 {
+    if cells.len() < 10 {
         return None;
     }
+    let pts: Vec<Point2> = cells
+        .iter()
+        .map(|&i| w.world(i / w.cols, i % w.cols))
+        .collect();
     let axis = Axis::of(&pts)?;
-    let heights = w
-        .channel_of(CH_TAG_STAIR_HEIGHT)
-        .map(|ch| w.plane(ch))
-        .filter(|h| h.len() == plane.len());
-    if let Some(heights) = heights {
-        let hs: Vec<f32> = plane
+    if let Some(heights) = stair_heights(w, plane) {
+        let hs: Vec<f32> = cells
             .iter()
-            .zip(heights)
-            .filter(|(&v, _)| v >= min_points)
-            .map(|(_, &h)| stair_height_m(h).unwrap_or(0.0))
+            .map(|&i| stair_height_m(heights[i]).unwrap_or(0.0))
             .collect();
         if let Some(ends) = flights::Ends::of(&axis, &pts, &hs) {
             return Some(region_of(&axis, ends.entry_sign, ends.direction()));
