@@ -34,6 +34,9 @@ pub fn nav_params(cfg: &Config) -> NavParams {
     p.discrete.stop_radius_cells = cfg.planner.stop_radius_m / res;
     p.discrete.clearance_band_cells = (cfg.planner.clearance_cost_band_m / res).round() as usize;
     p.discrete.clearance_weight = cfg.planner.clearance_cost_weight;
+    p.discrete.aim_cells = (cfg.planner.aim_m / res).round() as usize;
+    p.discrete.stall_stop_cells = cfg.planner.stall_stop_m / res;
+    p.discrete.approach_stop_cells = cfg.planner.approach_stop_m / res;
     p.pursuit.stop_radius_cells = cfg.planner.stop_radius_m / res;
     p.pursuit.cell_size_m = res;
     p

@@ -93,6 +93,20 @@ pub struct DiscreteParams {
     /// its goal distance, so short-term goals keep off walls and centre in doorways. 0 = off.
     pub clearance_band_cells: usize,
     pub clearance_weight: f32,
+    /// Steer at the farthest cell in line of sight along the field's descent from the
+    /// short-term goal, up to this many cells, rather than at the short-term goal itself: a
+    /// ring cell one step away swings from side to side with the field's cell-scale noise,
+    /// and each swing past the dead band costs a turn. 0 = steer at the short-term goal.
+    pub aim_cells: usize,
+    /// STOP at a target goal from up to this far (cells) when no cell on the ring is nearer
+    /// to it: the agent stands as close as the inflated map lets it, and walking on would
+    /// only lead away and back.
+    pub stall_stop_cells: f32,
+    /// A target goal cut off from the agent is approached at the reachable cell nearest to
+    /// it; STOP there when that cell is at most this far (cells) from the goal point. The
+    /// success zone reaches 1 m from the object's surface, so the nearest free cell beside an
+    /// object on a stand or against a wall is usually in it.
+    pub approach_stop_cells: f32,
 }
 
 impl Default for DiscreteParams {
@@ -105,6 +119,9 @@ impl Default for DiscreteParams {
             inconsistency_ratio: 1.5,
             clearance_band_cells: 4,
             clearance_weight: 1.0,
+            aim_cells: 20,
+            stall_stop_cells: 10.0,
+            approach_stop_cells: 16.0,
         }
     }
 }
@@ -258,6 +275,16 @@ impl DiscretePolicy {
         };
         dec.stg = Some((r as usize, c as usize));
         dec.replan = v - d0 > -1e-4;
+        if dec.replan && goal_is_target && d0 <= p.stall_stop_cells {
+            dec.reached = true;
+            dec.action = Action::Stop;
+            return dec;
+        }
+        let (r, c) = if p.aim_cells > 0 {
+            descent_path_point_seen_from(field, trav, (r, c), p.aim_cells, Some((pose.x, pose.y)))
+        } else {
+            (r, c)
+        };
         let to_stg =
             ((r as f32 + 0.5 - pose.y).atan2(c as f32 + 0.5 - pose.x)).rem_euclid(2.0 * PI);
         let target = self.committed.unwrap_or(to_stg);

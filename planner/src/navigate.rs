@@ -113,8 +113,10 @@ pub struct Navigator {
     stuck: StuckMonitor,
     forgotten_marks: u64,
     /// The goal was unreachable from the agent: the field leads to the reachable cell nearest
-    /// to it instead, where the agent must not STOP.
+    /// to it instead, where the agent must not STOP unless that cell is near the goal.
     approaching: bool,
+    /// While approaching: how far the nearest reachable cell is from the goal point, cells.
+    approach_off_cells: f32,
 }
 
 impl Navigator {
@@ -137,6 +139,7 @@ impl Navigator {
             stuck: StuckMonitor::new(params.stuck),
             forgotten_marks: 0,
             approaching: false,
+            approach_off_cells: f32::INFINITY,
         }
     }
 
@@ -179,6 +182,7 @@ impl Navigator {
     fn prepare(&mut self, map: &MapView, goal: &GoalSpec, agent: Pose2) -> bool {
         let start = std::time::Instant::now();
         self.approaching = false;
+        self.approach_off_cells = f32::INFINITY;
         let n = map.rows * map.cols;
         self.blocked.resize(n, 0);
         self.trav.resize(n, 0);
@@ -405,6 +409,7 @@ impl Navigator {
         self.goal_mask.fill(0);
         self.goal_mask[r * map.cols + c] = 1;
         self.approaching = true;
+        self.approach_off_cells = d2.sqrt();
         tracing::debug!(
             row = r,
             col = c,
@@ -422,7 +427,8 @@ impl Navigator {
 
     fn decide_discrete(&mut self, map: &MapView, goal: &GoalSpec, pose: Pose2) -> Decision {
         if self.prepare(map, goal, pose) {
-            let stop = goal.stop_at_goal && !self.approaching;
+            let near = self.approach_off_cells <= self.params.discrete.approach_stop_cells;
+            let stop = goal.stop_at_goal && (!self.approaching || near);
             self.policy.act(&self.fmm, &self.trav, pose, stop)
         } else {
             Decision {

@@ -100,39 +100,63 @@ fn an_object_goal_against_a_wall_is_approached_over_known_floor() {
     assert!(unknown > 100.0, "without it the far side wins: {unknown}");
 }
 
-/// An object goal inside a closed box (rows 40..=60, columns 70..=90 walled): unreachable. The
-/// agent heads for the reachable cell nearest to it, and does not STOP there (it is not the
-/// object).
-#[test]
-fn an_unreachable_goal_is_approached_and_not_stopped_at() {
+/// Drives the discrete agent east from column 20 towards an object goal at the centre of a
+/// closed box (walls `half` cells from the goal at (row 50, column 80)): unreachable, so the
+/// agent heads for the reachable cell nearest to it. Returns the step it stopped at, if any,
+/// and its final x (metres).
+fn approach_closed_box(half: usize, params: NavParams) -> (Option<usize>, f32) {
     let mut obstacle = vec![0u8; N * N];
-    for i in 70..=90 {
-        obstacle[40 * N + i] = 1;
-        obstacle[60 * N + i] = 1;
+    let (lo, hi) = (80 - half, 80 + half);
+    for i in lo..=hi {
+        obstacle[(50 - half) * N + i] = 1;
+        obstacle[(50 + half) * N + i] = 1;
     }
-    for r in 40..=60 {
-        obstacle[r * N + 70] = 1;
-        obstacle[r * N + 90] = 1;
+    for r in 50 - half..=50 + half {
+        obstacle[r * N + lo] = 1;
+        obstacle[r * N + hi] = 1;
     }
     let map = common::open_map(&obstacle, N, N);
     let mut goal = common::goal_at(80.5 * 0.05, 50.5 * 0.05, 0.3);
     goal.stop_at_goal = true;
-    let mut nav = Navigator::new(NavParams::default());
+    let mut nav = Navigator::new(params);
     let (mut x, y, mut yaw) = (20.5 * 0.05, 50.5 * 0.05, 0.0f32);
     for step in 0..80 {
         let out = nav.plan_discrete(&map, &goal, x, y, yaw);
         assert!(out.decision.distance_cells.is_finite(), "step {step}");
-        assert_ne!(out.action, Action::Stop, "step {step} at x = {x}");
         match out.action {
+            Action::Stop => return (Some(step), x),
             Action::MoveForward => x += 0.25 * yaw.cos(),
             Action::TurnLeft => yaw += std::f32::consts::FRAC_PI_6,
             Action::TurnRight => yaw -= std::f32::consts::FRAC_PI_6,
             _ => {}
         }
     }
-    // Up to the box's west wall (column 70 = 3.5 m, less the inflation and the stop radius).
-    assert!(x > 3.5 - 0.6, "x = {x}");
-    assert!(x < 3.5, "x = {x}");
+    (None, x)
+}
+
+/// The box is 2 m wide: its nearest reachable cell is over 1 m from the goal, which is not the
+/// object's side. The agent goes up to the west wall and does not STOP there.
+#[test]
+fn an_unreachable_goal_far_from_any_free_cell_is_approached_and_not_stopped_at() {
+    let (stopped, x) = approach_closed_box(20, NavParams::default());
+    assert_eq!(stopped, None, "x = {x}");
+    // Up to the box's west wall (column 60 = 3.0 m, less the inflation and the stop radius).
+    assert!(x > 3.0 - 0.6, "x = {x}");
+    assert!(x < 3.0, "x = {x}");
+}
+
+/// The box is 1 m wide (an object on a stand, mapped as one block with it): the nearest
+/// reachable cell is within `approach_stop_cells` of the goal, so the agent STOPs there, at the
+/// west wall; with that distance at 0 it never does.
+#[test]
+fn an_unreachable_goal_beside_a_free_cell_is_stopped_at_there() {
+    let (stopped, x) = approach_closed_box(10, NavParams::default());
+    assert!(stopped.is_some(), "x = {x}");
+    assert!(x > 3.5 - 0.6 && x < 3.5, "x = {x}");
+    let mut never = NavParams::default();
+    never.discrete.approach_stop_cells = 0.0;
+    let (stopped, x) = approach_closed_box(10, never);
+    assert_eq!(stopped, None, "x = {x}");
 }
 
 /// A robot standing on the stairs it keeps off (a climb that timed out at the head of a flight)

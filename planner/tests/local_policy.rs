@@ -497,3 +497,120 @@ fn the_pursuit_rounds_a_corner_it_stands_next_to() {
         assert!(reached, "from {start:?} stopped at {end:?}");
     }
 }
+
+/// A room (columns 20..=49) and, from its east edge, a one-cell channel that bends north to
+/// the goal: the channel's cells on the short-term-goal ring are out of sight, and the room's
+/// are all farther from the goal than the agent. With the goal a target 9 cells away, the agent
+/// STOPs there; without the stall stop it would head back into the room (and, in the episode
+/// this came from, walk back and forth beside the target until the time ran out).
+#[test]
+fn a_target_the_agent_cannot_get_nearer_to_is_stopped_at() {
+    let mut trav = vec![0u8; ROWS * COLS];
+    for r in 40..60 {
+        for c in 20..50 {
+            trav[r * COLS + c] = 1;
+        }
+    }
+    for (r, c) in [
+        (50, 50),
+        (50, 51),
+        (49, 51),
+        (48, 51),
+        (47, 51),
+        (46, 51),
+        (46, 52),
+        (46, 53),
+    ] {
+        trav[r * COLS + c] = 1;
+    }
+    let mut fm = FastMarcher::new();
+    fm.solve(
+        &trav,
+        ROWS,
+        COLS,
+        Sources::Cells(&[(46, 53)]),
+        &SolveOptions::default(),
+    )
+    .unwrap();
+    let pose = Pose2 {
+        x: 48.5,
+        y: 50.5,
+        heading: 0.0,
+    };
+    let act = |stall_stop_cells: f32| {
+        DiscretePolicy::new(DiscreteParams {
+            stall_stop_cells,
+            ..DiscreteParams::default()
+        })
+        .act(&fm, &trav, pose, true)
+    };
+    let stalled = act(10.0);
+    assert!(stalled.distance_cells > 5.0 && stalled.distance_cells <= 10.0);
+    assert_eq!(stalled.action, Action::Stop, "{stalled:?}");
+    let walks_on = act(0.0);
+    assert_ne!(walks_on.action, Action::Stop, "{walks_on:?}");
+    assert!(walks_on.replan, "no ring cell is nearer: {walks_on:?}");
+}
+
+/// Walks the discrete agent (exact 0.25 m steps and 30 degree turns) across an open field to a
+/// goal 20 degrees off its heading; returns (turns, forward steps, reached).
+fn walk_open_field(aim_cells: usize) -> (usize, usize, bool) {
+    let trav = vec![1u8; ROWS * COLS];
+    let mut fm = FastMarcher::new();
+    fm.solve(
+        &trav,
+        ROWS,
+        COLS,
+        Sources::Cells(&[(80, 90)]),
+        &SolveOptions::default(),
+    )
+    .unwrap();
+    let mut policy = DiscretePolicy::new(DiscreteParams {
+        aim_cells,
+        ..DiscreteParams::default()
+    });
+    let mut pose = Pose2 {
+        x: 10.5,
+        y: 50.5,
+        heading: 0.0,
+    };
+    let (mut turns, mut forward) = (0, 0);
+    for _ in 0..200 {
+        let d = policy.act(&fm, &trav, pose, false);
+        if d.reached {
+            return (turns, forward, true);
+        }
+        match d.action {
+            Action::MoveForward => {
+                pose.x += 5.0 * pose.heading.cos();
+                pose.y += 5.0 * pose.heading.sin();
+                forward += 1;
+            }
+            Action::TurnLeft => {
+                pose.heading += std::f32::consts::FRAC_PI_6;
+                turns += 1;
+            }
+            Action::TurnRight => {
+                pose.heading -= std::f32::consts::FRAC_PI_6;
+                turns += 1;
+            }
+            _ => {}
+        }
+    }
+    (turns, forward, false)
+}
+
+/// Steering at a point 1 m along the way instead of at the ring cell one step ahead: the same
+/// field, fewer turns (the ring cell swings across the dead band with the field's cell-scale
+/// noise).
+#[test]
+fn aiming_further_along_the_way_costs_fewer_turns() {
+    let (turns_ring, fwd_ring, reached_ring) = walk_open_field(0);
+    let (turns_aim, fwd_aim, reached_aim) = walk_open_field(20);
+    eprintln!("aim: {turns_aim} turns / {fwd_aim} steps; ring: {turns_ring} / {fwd_ring}");
+    assert!(reached_ring && reached_aim);
+    assert!(
+        turns_aim < turns_ring,
+        "aim: {turns_aim} turns / {fwd_aim} steps; ring: {turns_ring} / {fwd_ring}"
+    );
+}

@@ -91,6 +91,8 @@ impl PolicyConfig {
                 cell_size_m: cfg.mapper.resolution_m,
                 obstacle_radius: ((cfg.planner.robot_radius_m) / cfg.mapper.resolution_m).round()
                     as usize,
+                max_hole_cells: (d.frontier_pocket_m2 / cfg.mapper.resolution_m.powi(2)).round()
+                    as usize,
                 ..FrontierParams::default()
             },
             replan_every: d.replan_every,

@@ -13,6 +13,10 @@ pub struct DeciderConfig {
     /// Weight of the frontier size against its distance, S = B - alpha * D (cells per metre).
     /// 5 was best of 0, 2.5, 5, 10 and 20 in the sweep on tuning buildings (docs/evaluation.md).
     pub alpha: f32,
+    /// Unexplored pockets up to this area enclosed by explored cells and obstacles (behind
+    /// furniture, under a table) are no frontier: the camera cannot see into them from
+    /// anywhere, and going to look costs a walk. 0 keeps every pocket.
+    pub frontier_pocket_m2: f32,
     /// Re-select the exploration goal every N steps.
     pub replan_every: u32,
     /// Drop frontier goals that going there did not clear: reached twice, or held for a
@@ -37,6 +41,7 @@ impl Default for DeciderConfig {
             stair_policy: true,
             stair: StairPolicyConfig::default(),
             alpha: 5.0,
+            frontier_pocket_m2: 2.5,
             replan_every: 10,
             spent_goals: true,
             seek_stairs: true,
@@ -197,6 +202,12 @@ impl DeciderConfig {
             p.add("decider.stair.timeout_steps", "must be >= 1");
         }
         p.range("decider.alpha", self.alpha as f64, 0.0, 1000.0);
+        p.range(
+            "decider.frontier_pocket_m2",
+            self.frontier_pocket_m2 as f64,
+            0.0,
+            10.0,
+        );
         if self.replan_every == 0 {
             p.add("decider.replan_every", "must be >= 1");
         }

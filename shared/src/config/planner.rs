@@ -26,6 +26,16 @@ pub struct PlannerConfig {
     /// 5 cm cells). 0 switches it off.
     pub clearance_cost_band_m: f32,
     pub clearance_cost_weight: f32,
+    /// Lockstep: steer at the farthest point in line of sight this far along the way from the
+    /// short-term goal, not at the short-term goal one step ahead (fewer zigzag turns).
+    /// 0 = steer at the short-term goal.
+    pub aim_m: f32,
+    /// Lockstep: STOP at an object goal from up to this far when no step brings the agent
+    /// nearer (it stands as close as the inflated map lets it).
+    pub stall_stop_m: f32,
+    /// Lockstep: an object goal cut off by the map is approached at the nearest reachable
+    /// point; STOP there when that point is at most this far from the goal. 0 = never.
+    pub approach_stop_m: f32,
     /// Velocity limits (trot); the stair gait limits are the Go1's own.
     pub max_vx: f32,
     pub max_vy: f32,
@@ -44,6 +54,9 @@ impl Default for PlannerConfig {
             stop_radius_m: 0.25,
             clearance_cost_band_m: 0.2,
             clearance_cost_weight: 1.0,
+            aim_m: 1.0,
+            stall_stop_m: 0.5,
+            approach_stop_m: 0.8,
             max_vx: 0.6,
             max_vy: 0.3,
             max_yaw_rate: 1.2,
@@ -90,6 +103,14 @@ impl PlannerConfig {
             self.clearance_cost_weight as f64,
             0.0,
             10.0,
+        );
+        p.range("planner.aim_m", self.aim_m as f64, 0.0, 5.0);
+        p.range("planner.stall_stop_m", self.stall_stop_m as f64, 0.0, 2.0);
+        p.range(
+            "planner.approach_stop_m",
+            self.approach_stop_m as f64,
+            0.0,
+            2.0,
         );
         p.range("planner.max_vx", self.max_vx as f64, 0.0, 1.5);
         p.range("planner.max_vy", self.max_vy as f64, 0.0, 1.0);
