@@ -41,7 +41,7 @@ impl Default for DeciderConfig {
             stair_policy: true,
             stair: StairPolicyConfig::default(),
             alpha: 5.0,
-            frontier_pocket_m2: 2.5,
+            frontier_pocket_m2: 1.0,
             replan_every: 10,
             spent_goals: true,
             seek_stairs: true,
