@@ -312,15 +312,7 @@ fn wall_ahead_means_no_translation() {
         &mut trav,
     )
     .unwrap();
-    let mut fm = FastMarcher::new();
-    fm.solve(
-        &trav,
-        ROWS,
-        COLS,
-        Sources::Cells(&[(50, 60)]),
-        &SolveOptions::default(),
-    )
-    .unwrap();
+    let fm = field_to(&trav, ROWS, COLS, (50, 60));
     let pose = Pose2 {
         x: 50.5,
         y: 50.5,
@@ -341,15 +333,7 @@ fn wall_ahead_means_no_translation() {
 #[test]
 fn continuous_command_slows_and_stops_near_goal() {
     let trav = vec![1u8; ROWS * COLS];
-    let mut fm = FastMarcher::new();
-    fm.solve(
-        &trav,
-        ROWS,
-        COLS,
-        Sources::Cells(&[(50, 80)]),
-        &SolveOptions::default(),
-    )
-    .unwrap();
+    let fm = field_to(&trav, ROWS, COLS, (50, 80));
     let p = PursuitParams::default();
     let far = velocity_command(
         &fm,
@@ -407,21 +391,27 @@ fn continuous_command_slows_and_stops_near_goal() {
     assert!(back.yaw_rate.abs() > 0.0 && back.yaw_rate.abs() <= 0.7);
 }
 
+/// The distance field to one goal cell over `trav`.
+fn field_to(trav: &[u8], rows: usize, cols: usize, goal: (usize, usize)) -> FastMarcher {
+    let mut fm = FastMarcher::new();
+    fm.solve(
+        trav,
+        rows,
+        cols,
+        Sources::Cells(&[goal]),
+        &SolveOptions::default(),
+    )
+    .unwrap();
+    fm
+}
+
 /// A wall along the bottom rows, the goal far east in the agent's row: the short-term goal
 /// keeps to the agent's row without the clearance cost, and steers away from the wall with it.
 #[test]
 fn clearance_cost_steers_short_term_goals_off_walls() {
     let (rows, cols) = (60usize, 100usize);
     let trav: Vec<u8> = (0..rows * cols).map(|i| u8::from(i / cols > 20)).collect();
-    let mut fm = FastMarcher::new();
-    fm.solve(
-        &trav,
-        rows,
-        cols,
-        Sources::Cells(&[(22, 95)]),
-        &SolveOptions::default(),
-    )
-    .unwrap();
+    let fm = field_to(&trav, rows, cols, (22, 95));
     let pose = Pose2 {
         x: 10.5,
         y: 22.5,
@@ -523,15 +513,7 @@ fn a_target_the_agent_cannot_get_nearer_to_is_stopped_at() {
     ] {
         trav[r * COLS + c] = 1;
     }
-    let mut fm = FastMarcher::new();
-    fm.solve(
-        &trav,
-        ROWS,
-        COLS,
-        Sources::Cells(&[(46, 53)]),
-        &SolveOptions::default(),
-    )
-    .unwrap();
+    let fm = field_to(&trav, ROWS, COLS, (46, 53));
     let pose = Pose2 {
         x: 48.5,
         y: 50.5,
@@ -556,15 +538,7 @@ fn a_target_the_agent_cannot_get_nearer_to_is_stopped_at() {
 /// goal 20 degrees off its heading; returns (turns, forward steps, reached).
 fn walk_open_field(aim_cells: usize) -> (usize, usize, bool) {
     let trav = vec![1u8; ROWS * COLS];
-    let mut fm = FastMarcher::new();
-    fm.solve(
-        &trav,
-        ROWS,
-        COLS,
-        Sources::Cells(&[(80, 90)]),
-        &SolveOptions::default(),
-    )
-    .unwrap();
+    let fm = field_to(&trav, ROWS, COLS, (80, 90));
     let mut policy = DiscretePolicy::new(DiscreteParams {
         aim_cells,
         ..DiscreteParams::default()
