@@ -169,6 +169,9 @@ pub struct Decision {
     pub replan: bool,
     /// Field value at the agent, cells.
     pub distance_cells: f32,
+    /// No whole-turn heading has a clear step: the agent is ringed in (by collision marks,
+    /// usually), and turning alone would spin it in place.
+    pub boxed_in: bool,
 }
 
 /// Stateful discrete policy: remembers a committed heading when the straight step toward the
@@ -211,6 +214,7 @@ impl DiscretePolicy {
             reached: false,
             replan: false,
             distance_cells: d0,
+            boxed_in: false,
         };
         if trav.len() != rows * cols || !d0.is_finite() {
             dec.replan = true;
@@ -281,7 +285,27 @@ impl DiscretePolicy {
             return dec;
         }
         let (r, c) = if p.aim_cells > 0 {
-            descent_path_point_seen_from(field, trav, (r, c), p.aim_cells, Some((pose.x, pose.y)))
+            let aim = descent_path_point_seen_from(
+                field,
+                trav,
+                (r, c),
+                p.aim_cells,
+                Some((pose.x, pose.y)),
+            );
+            // Only an aim beyond the ring and within 45 degrees of the short-term goal: a way that
+            // bends back past the agent would put the aim beside it, where the bearing can sit
+            // between two whole turns on either side of the dead band and the agent spins.
+            let bearing =
+                |(r, c): (isize, isize)| (r as f32 + 0.5 - pose.y).atan2(c as f32 + 0.5 - pose.x);
+            let reach =
+                |(r, c): (isize, isize)| (c as f32 + 0.5 - pose.x).hypot(r as f32 + 0.5 - pose.y);
+            let ahead = reach(aim) >= reach((r, c))
+                && wrap(bearing(aim) - bearing((r, c))).abs() <= PI / 4.0;
+            if ahead {
+                aim
+            } else {
+                (r, c)
+            }
         } else {
             (r, c)
         };
@@ -298,9 +322,9 @@ impl DiscretePolicy {
             dec.action = Action::MoveForward;
         } else {
             // Blocked inside the dead band: commit to the best reachable discrete heading.
-            let h = self
-                .best_heading(field, trav, pose)
-                .unwrap_or(pose.heading + p.turn_rad);
+            let best = self.best_heading(field, trav, pose);
+            dec.boxed_in = best.is_none();
+            let h = best.unwrap_or(pose.heading + p.turn_rad);
             self.committed = Some(h.rem_euclid(2.0 * PI));
             dec.action = if wrap(h - pose.heading) >= 0.0 {
                 Action::TurnLeft

@@ -307,7 +307,9 @@ impl Navigator {
         // Repeated collisions can ring the agent with its own marks until the goal is
         // unreachable, and then it would only ever turn. The marks are guesses about unseen
         // obstacles, not map evidence: forget the nearby ones and plan again.
-        let cut_off = self.approaching || !decision.distance_cells.is_finite();
+        // Ringed in by marks with the goal still reachable on the field (through gaps a step
+        // cannot take) is the same trap: turning on the spot would last for good.
+        let cut_off = self.approaching || !decision.distance_cells.is_finite() || decision.boxed_in;
         if cut_off && self.forget_marks_near(map, x, y) > 0 {
             decision = self.decide_discrete(map, goal, pose);
         }
@@ -437,6 +439,7 @@ impl Navigator {
                 reached: false,
                 replan: true,
                 distance_cells: f32::INFINITY,
+                boxed_in: false,
             }
         }
     }
