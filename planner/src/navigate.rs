@@ -113,10 +113,9 @@ pub struct Navigator {
     stuck: StuckMonitor,
     forgotten_marks: u64,
     /// The goal was unreachable from the agent: the field leads to the reachable cell nearest
-    /// to it instead, where the agent must not STOP unless that cell is near the goal.
-    approaching: bool,
-    /// While approaching: how far the nearest reachable cell is from the goal point, cells.
-    approach_off_cells: f32,
+    /// to it instead, where the agent must not STOP unless that cell is near the goal. Holds
+    /// how far that cell is from the goal point, cells.
+    approaching: Option<f32>,
 }
 
 impl Navigator {
@@ -138,8 +137,7 @@ impl Navigator {
             replan_times: None,
             stuck: StuckMonitor::new(params.stuck),
             forgotten_marks: 0,
-            approaching: false,
-            approach_off_cells: f32::INFINITY,
+            approaching: None,
         }
     }
 
@@ -181,8 +179,7 @@ impl Navigator {
     /// Builds traversible + goal field. Returns false if the goal or agent is off the map.
     fn prepare(&mut self, map: &MapView, goal: &GoalSpec, agent: Pose2) -> bool {
         let start = std::time::Instant::now();
-        self.approaching = false;
-        self.approach_off_cells = f32::INFINITY;
+        self.approaching = None;
         let n = map.rows * map.cols;
         self.blocked.resize(n, 0);
         self.trav.resize(n, 0);
@@ -309,7 +306,8 @@ impl Navigator {
         // obstacles, not map evidence: forget the nearby ones and plan again.
         // Ringed in by marks with the goal still reachable on the field (through gaps a step
         // cannot take) is the same trap: turning on the spot would last for good.
-        let cut_off = self.approaching || !decision.distance_cells.is_finite() || decision.boxed_in;
+        let cut_off =
+            self.approaching.is_some() || !decision.distance_cells.is_finite() || decision.boxed_in;
         if cut_off && self.forget_marks_near(map, x, y) > 0 {
             decision = self.decide_discrete(map, goal, pose);
         }
@@ -410,8 +408,7 @@ impl Navigator {
         };
         self.goal_mask.fill(0);
         self.goal_mask[r * map.cols + c] = 1;
-        self.approaching = true;
-        self.approach_off_cells = d2.sqrt();
+        self.approaching = Some(d2.sqrt());
         tracing::debug!(
             row = r,
             col = c,
@@ -429,8 +426,8 @@ impl Navigator {
 
     fn decide_discrete(&mut self, map: &MapView, goal: &GoalSpec, pose: Pose2) -> Decision {
         if self.prepare(map, goal, pose) {
-            let near = self.approach_off_cells <= self.params.discrete.approach_stop_cells;
-            let stop = goal.stop_at_goal && (!self.approaching || near);
+            let near = |off: f32| off <= self.params.discrete.approach_stop_cells;
+            let stop = goal.stop_at_goal && self.approaching.is_none_or(near);
             self.policy.act(&self.fmm, &self.trav, pose, stop)
         } else {
             Decision {
