@@ -9,6 +9,7 @@
 //! * [`growth`]: E_t from the explored-area history.
 //! * [`inter_floor`]: the state machine that goes up or down a flight of stairs.
 //! * [`candidates`]: frontier choice, >90 % exclusion, repeated-selection detection.
+//! * [`look_around`]: the turn on the spot before exploring a floor.
 //! * [`spent`]: frontier goals that going there did not clear.
 //! * [`target`]: target evidence + VLM double-check fusion.
 //! * [`prior`]: the hand-written object co-occurrence prior (not an LLM).
@@ -20,6 +21,7 @@ pub mod geom;
 pub mod growth;
 pub mod inter_floor;
 pub mod llm;
+pub mod look_around;
 pub mod prior;
 pub mod process;
 pub mod spent;

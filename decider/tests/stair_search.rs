@@ -4,11 +4,11 @@
 //! beside it at one height: the edge of a flight, too little to be told apart as one).
 
 use mfnp_decider::process::map_features::MapWindow;
-use mfnp_decider::process::policy::{Policy, PolicyConfig, StepInput};
+use mfnp_decider::process::policy::{GoalOut, Policy, PolicyConfig, StepInput};
 use mfnp_decider::Point2;
 use mfnp_shared::category;
 use mfnp_shared::config::Config;
-use mfnp_shared::msg::{stair_height_code, MapSummary, CH_TAG_STAIR_HEIGHT, GOAL_EXPLORE};
+use mfnp_shared::msg::{stair_height_code, MapSummary, CH_TAG_STAIR_HEIGHT, GOAL_EXPLORE, GOAL_NONE};
 
 const ROWS: usize = 120;
 const COLS: usize = 160;
@@ -43,45 +43,71 @@ fn floor() -> Floor {
     Floor { cells, ids }
 }
 
-/// Runs the policy to a step well inside the decision window and returns the exploration goal.
-fn explore_goal(seek_stairs: bool) -> Point2 {
-    let mut cfg = Config::default();
-    cfg.decider.seek_stairs = seek_stairs;
-    // Any N fires once the window is open: the test is about what happens without stairs.
-    cfg.decider.stair.threshold = 0.0;
-    let mut policy = Policy::new(PolicyConfig::from_config(&cfg, false));
-    let f = floor();
+/// One policy step on the synthetic floor, the agent at its centre with the given heading.
+fn step_on(policy: &mut Policy, f: &Floor, step: u32, yaw: f32) -> GoalOut {
     let summary = MapSummary {
         explored_growth: 0.0,
         ..MapSummary::default()
     };
-    let agent = Point2::new(60.5 * RES, 60.5 * RES);
+    let out = policy.step(&StepInput {
+        episode_id: 1,
+        step,
+        target: BED,
+        map: MapWindow {
+            cells: &f.cells,
+            rows: ROWS,
+            cols: COLS,
+            channel_ids: &f.ids,
+            channels: f.ids.len(),
+            origin_x: 0.0,
+            origin_y: 0.0,
+            resolution_m: RES,
+        },
+        summary: &summary,
+        floor: 0,
+        floor_z: 0.0,
+        agent: Point2::new(60.5 * RES, 60.5 * RES),
+        agent_yaw: yaw,
+        on_stairs: false,
+    });
+    out.goal
+}
+
+/// Runs the policy to a step well inside the decision window and returns the exploration goal.
+fn explore_goal(seek_stairs: bool) -> Point2 {
+    let mut cfg = Config::default();
+    cfg.decider.seek_stairs = seek_stairs;
+    // The test is about the frontier ranking, not the turn on the spot at the start.
+    cfg.decider.look_around_deg = 0.0;
+    // Any N fires once the window is open: the test is about what happens without stairs.
+    cfg.decider.stair.threshold = 0.0;
+    let mut policy = Policy::new(PolicyConfig::from_config(&cfg, false));
+    let f = floor();
     let mut goal = None;
     for step in 290..300 {
-        let out = policy.step(&StepInput {
-            episode_id: 1,
-            step,
-            target: BED,
-            map: MapWindow {
-                cells: &f.cells,
-                rows: ROWS,
-                cols: COLS,
-                channel_ids: &f.ids,
-                channels: f.ids.len(),
-                origin_x: 0.0,
-                origin_y: 0.0,
-                resolution_m: RES,
-            },
-            summary: &summary,
-            floor: 0,
-            floor_z: 0.0,
-            agent,
-            on_stairs: false,
-        });
-        assert_eq!(out.goal.kind, GOAL_EXPLORE, "no flight: never a stair goal");
-        goal = Some(out.goal.point);
+        let out = step_on(&mut policy, &f, step, 0.0);
+        assert_eq!(out.kind, GOAL_EXPLORE, "no flight: never a stair goal");
+        goal = Some(out.point);
     }
     goal.unwrap()
+}
+
+#[test]
+fn an_episode_starts_with_a_turn_on_the_spot_then_explores() {
+    let mut cfg = Config::default();
+    cfg.decider.look_around_deg = 300.0;
+    let mut policy = Policy::new(PolicyConfig::from_config(&cfg, false));
+    let f = floor();
+    let turn = 30f32.to_radians();
+    let kinds: Vec<u8> = (0..12)
+        .map(|k| step_on(&mut policy, &f, k, k as f32 * turn).kind)
+        .collect();
+    assert_eq!(&kinds[..10], &[GOAL_NONE; 10], "ten 30-degree turns first");
+    assert_eq!(kinds[10], GOAL_EXPLORE, "then a frontier: {kinds:?}");
+    // Off: a frontier from the first step.
+    cfg.decider.look_around_deg = 0.0;
+    let mut policy = Policy::new(PolicyConfig::from_config(&cfg, false));
+    assert_eq!(step_on(&mut policy, &f, 0, 0.0).kind, GOAL_EXPLORE);
 }
 
 #[test]

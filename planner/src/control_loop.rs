@@ -56,6 +56,8 @@ pub fn direct_action(x: f32, y: f32, yaw: f32, gx: f32, gy: f32) -> Action {
 
 /// Yaw rate of the real-time look-around turn when the decider has no goal (rad/s).
 const LOOK_AROUND_YAW_RATE: f32 = 0.5;
+/// One Habitat LOOK_UP / LOOK_DOWN, degrees.
+const TILT_DEG: f32 = 30.0;
 
 pub fn goal_spec(g: &NavGoal) -> Option<GoalSpec> {
     if matches!(g.kind, GOAL_NONE | GOAL_STOP)
@@ -129,7 +131,7 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
 }
 
 fn lockstep(
-    _cfg: &Config,
+    cfg: &Config,
     shutdown: &Shutdown,
     maps: &Inlet<LocalMap>,
     goals: &Inlet<NavGoal>,
@@ -141,7 +143,10 @@ fn lockstep(
     let mut goal: Option<NavGoal> = None;
     let (mut answered, mut episode, mut seq) = (0u64, u32::MAX, 0u64);
     let mut hist = LatencyHistogram::default();
-    let mut prof = Profiler::new("planner", &_cfg.profile);
+    let mut prof = Profiler::new("planner", &cfg.profile);
+    // Camera tilt in whole Habitat tilts (30 degrees): wanted, and as commanded this episode.
+    let tilts_wanted = (cfg.planner.camera_tilt_deg / TILT_DEG).round() as i32;
+    let mut tilts = 0i32;
     let sp_plan = prof.span(
         "tick",
         "one lockstep answer: plan the discrete action and publish",
@@ -176,9 +181,19 @@ fn lockstep(
         if m.header.episode.episode_id != episode {
             nav.reset_episode();
             episode = m.header.episode.episode_id;
+            tilts = 0;
         }
         let action = match (g.kind, goal_spec(&g)) {
             (GOAL_STOP, _) => Action::Stop,
+            _ if tilts != tilts_wanted => {
+                let down = tilts > tilts_wanted;
+                tilts += if down { -1 } else { 1 };
+                if down {
+                    Action::LookDown
+                } else {
+                    Action::LookUp
+                }
+            }
             (_, Some(spec)) => {
                 let out = nav.plan_discrete(
                     &view(m, g.kind),

@@ -140,6 +140,7 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
             floor: h.floor,
             floor_z: h.floor_z,
             agent: Point2::new(h.agent_x, h.agent_y),
+            agent_yaw: h.agent_yaw,
             on_stairs: state.is_some_and(|st| st.on_stairs != 0),
         });
         prof.record_since(sp_step, policy_start);

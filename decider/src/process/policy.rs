@@ -16,6 +16,7 @@ use super::policy_config::ENTRANCE_RADIUS_M;
 use super::way;
 use crate::candidates::{Candidate, CandidateSelector, LlmPick, Selection};
 use crate::inter_floor::{Direction, FloorGoal, FloorObservation, FloorState, InterFloor};
+use crate::look_around::LookAround;
 use crate::spent::SpentGoals;
 use crate::stair_policy::{CategorySet, Gate, PSource, StairInputs};
 use crate::target::{TargetDetector, TargetEvent, TargetEvidence, TargetState};
@@ -31,6 +32,8 @@ pub struct StepInput<'a> {
     /// Height of this floor's walking surface (the map header's `floor_z`).
     pub floor_z: f32,
     pub agent: Point2,
+    /// Heading, radians (the map header's `agent_yaw`).
+    pub agent_yaw: f32,
     pub on_stairs: bool,
 }
 
@@ -89,6 +92,8 @@ pub struct Policy {
     visited_z: Vec<f32>,
     /// How long the last frontier candidate extraction took (for the profiler).
     frontier_ns: Option<u64>,
+    /// The turn on the spot at the start and on each new floor.
+    look: LookAround,
 }
 
 /// A flight mapped now is the one being walked to if its entrance moved less than this.
@@ -122,6 +127,7 @@ fn event(kind: EventKind, values: &[f32], text: impl Into<String>) -> EventOut {
 
 impl Policy {
     pub fn new(cfg: PolicyConfig) -> Self {
+        let look = LookAround::new(cfg.look_around_deg);
         Self {
             detector: TargetDetector::new(cfg.target.clone()),
             inter: InterFloor::new(cfg.inter.clone()),
@@ -144,6 +150,7 @@ impl Policy {
             flight: None,
             visited_z: Vec::new(),
             frontier_ns: None,
+            look,
         }
     }
 
@@ -156,6 +163,7 @@ impl Policy {
         let cfg = self.cfg.clone();
         *self = Self::new(cfg);
         self.episode = episode;
+        self.look.start();
     }
 
     pub fn set_llm_pick(&mut self, pick: LlmPick) {
@@ -338,7 +346,20 @@ impl Policy {
             }
         }
 
-        // 3. The stair decision (MFNP's N), only with stairs mapped on this floor.
+        // 3. A turn on the spot first, so the first frontiers are picked from all around.
+        if self.look.update(inp.agent_yaw) {
+            let goal = GoalOut {
+                kind: GOAL_NONE,
+                point: inp.agent,
+                radius_m: 0.0,
+                stop_at_goal: false,
+                block: None,
+                epoch: 0,
+            };
+            return self.finish(goal, events, vlm_check, llm_candidates);
+        }
+
+        // 4. The stair decision (MFNP's N), only with stairs mapped on this floor.
         let seeking = self.seek_stairs;
         self.seek_stairs = false;
         if self.cfg.stair_policy && self.inter.stair_policy_enabled(step) {
@@ -412,7 +433,7 @@ impl Policy {
             }
         }
 
-        // 4. Exploration: frontier candidates, > 90 % explored excluded, LLM or prior ranking.
+        // 5. Exploration: frontier candidates, > 90 % explored excluded, LLM or prior ranking.
         let due = self.explore_goal.is_none_or(|g| g.dist(inp.agent) < 0.6)
             || step.saturating_sub(self.goal_step) >= self.cfg.replan_every
             || (self.seek_stairs && !seeking);
@@ -548,6 +569,9 @@ impl Policy {
             } = ev.kind
             {
                 self.block = Some((floor, point, radius_m));
+            }
+            if matches!(ev.kind, K::ResumedExploring) && self.cfg.look_on_new_floor {
+                self.look.start();
             }
             events.push(event(
                 EventKind::InterFloorTransition,

@@ -38,6 +38,10 @@ pub struct PolicyConfig {
     /// then only turns) plus 0.1 m. A tighter test left agents turning at the entrance until the
     /// floor change timed out.
     pub entrance_reached_m: f32,
+    /// Turn this far on the spot at the start of an episode (0: no look).
+    pub look_around_deg: f32,
+    /// ... and again on arriving on a new floor.
+    pub look_on_new_floor: bool,
 }
 
 impl PolicyConfig {
@@ -101,6 +105,8 @@ impl PolicyConfig {
             explore_radius_m: 0.4,
             surroundings_half: 40,
             entrance_reached_m: ENTRANCE_RADIUS_M + cfg.planner.stop_radius_m + 0.1,
+            look_around_deg: d.look_around_deg,
+            look_on_new_floor: d.look_on_new_floor,
         }
     }
 }

@@ -1,5 +1,6 @@
-//! Which way to take a flight: the one under way, else towards floors not visited yet, else
-//! towards the target's usual floor (the floor prior), else any.
+//! Which way to take a flight: the one under way, else towards floors not visited yet (only
+//! that way when the floor prior points there too), else towards the target's usual floor (the
+//! floor prior), else any.
 
 use crate::inter_floor::Direction;
 
@@ -33,7 +34,10 @@ pub(super) fn unvisited_direction(visited_z: &[f32], z: f32) -> Option<Direction
 
 /// `on_the_way`: the direction of the flight being walked to; `unvisited`: from
 /// [`unvisited_direction`]; `usual`: the way to the target's usual floor, if the prior is on.
-/// Only the prior's way refuses flights the other way: the target is probably not there.
+/// Only the prior's way refuses flights the other way: the target is probably not there. When
+/// the unvisited way is the prior's too, going back is refused: a robot that came down from
+/// the bedrooms for a sofa went back up the flight it had come down by, as the only one mapped
+/// (val 00011, three floor changes and no sofa).
 pub(super) fn choose(
     on_the_way: Option<Direction>,
     unvisited: Option<Direction>,
@@ -41,6 +45,7 @@ pub(super) fn choose(
 ) -> Way {
     match (on_the_way, unvisited, usual) {
         (Some(d), _, _) => Way::Only(d),
+        (None, Some(d), Some(u)) if d == u => Way::Only(d),
         (None, Some(d), _) => Way::Rather(d),
         (None, None, Some(d)) => Way::Only(d),
         (None, None, None) => Way::Any,
@@ -64,10 +69,12 @@ mod tests {
     }
 
     #[test]
-    fn the_flight_under_way_then_unvisited_floors_then_the_prior() {
+    fn the_flight_under_way_then_unvisited_floors_then_the_prior_and_both_agreeing_is_only() {
         use Direction::{Down, Up};
         assert_eq!(choose(Some(Up), Some(Down), Some(Down)), Way::Only(Up));
         assert_eq!(choose(None, Some(Down), Some(Up)), Way::Rather(Down));
+        assert_eq!(choose(None, Some(Down), None), Way::Rather(Down));
+        assert_eq!(choose(None, Some(Down), Some(Down)), Way::Only(Down));
         assert_eq!(choose(None, None, Some(Up)), Way::Only(Up));
         assert_eq!(choose(None, None, None), Way::Any);
         assert!(Way::Only(Up).allows(Up) && !Way::Only(Up).allows(Down));

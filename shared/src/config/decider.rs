@@ -17,6 +17,11 @@ pub struct DeciderConfig {
     /// furniture, under a table) are no frontier: the camera cannot see into them from
     /// anywhere, and going to look costs a walk. 0 keeps every pocket.
     pub frontier_pocket_m2: f32,
+    /// Turn this far on the spot before exploring, at the start of an episode (360 minus the
+    /// camera's field of view sees all around); 0: set off at once.
+    pub look_around_deg: f32,
+    /// Turn on the spot again on arriving on a new floor.
+    pub look_on_new_floor: bool,
     /// Re-select the exploration goal every N steps.
     pub replan_every: u32,
     /// Drop frontier goals that going there did not clear: reached twice, or held for a
@@ -42,6 +47,8 @@ impl Default for DeciderConfig {
             stair: StairPolicyConfig::default(),
             alpha: 5.0,
             frontier_pocket_m2: 1.0,
+            look_around_deg: 300.0,
+            look_on_new_floor: true,
             replan_every: 10,
             spent_goals: true,
             seek_stairs: true,
@@ -208,6 +215,7 @@ impl DeciderConfig {
             0.0,
             10.0,
         );
+        p.range("decider.look_around_deg", self.look_around_deg as f64, 0.0, 720.0);
         if self.replan_every == 0 {
             p.add("decider.replan_every", "must be >= 1");
         }
