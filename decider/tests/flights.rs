@@ -102,6 +102,27 @@ fn flight_seen_from_above_is_entered_at_its_head_and_goes_down() {
 }
 
 #[test]
+fn a_flight_seen_in_stripes_from_its_head_is_one_flight_going_down() {
+    // Looking down a flight from near its head, the nosing of each tread hides the back of the
+    // tread below: the map holds one stripe of two cells per 0.28 m tread, each at one height
+    // (val 00088).
+    let mut m = Map::new();
+    m.explored();
+    let falls = falling_from(60);
+    for tread in 0..9 {
+        let c = 60 - 6 * tread - 2;
+        m.flight((20, 44), (c, c + 2), |_| falls(c + 2));
+    }
+    m.flight((20, 44), (60, 64), |_| 0.0);
+    // The flight up beside it is told apart, so no guess stands in for the one down.
+    m.flight((50, 70), (10, 40), rising_from(10));
+    let agent = Point2::new(x_of(70), x_of(32));
+    let r = stair_region(&m.window(6), 2, agent, 0, Way::Only(Direction::Down)).expect("a flight");
+    assert_eq!(r.direction, Direction::Down);
+    assert!(r.entrance.x > x_of(60), "entrance {:?}", r.entrance);
+}
+
+#[test]
 fn stairwell_flights_side_by_side_come_apart_and_the_unvisited_way_is_taken() {
     // On a middle floor: the flight up (rows 10..30) rises east from column 10; next to it the
     // flight down (rows 30..50) falls west from its head at column 60.

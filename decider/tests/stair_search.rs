@@ -8,7 +8,9 @@ use mfnp_decider::process::policy::{GoalOut, Policy, PolicyConfig, StepInput};
 use mfnp_decider::Point2;
 use mfnp_shared::category;
 use mfnp_shared::config::Config;
-use mfnp_shared::msg::{stair_height_code, MapSummary, CH_TAG_STAIR_HEIGHT, GOAL_EXPLORE, GOAL_NONE};
+use mfnp_shared::msg::{
+    stair_height_code, MapSummary, CH_TAG_STAIR_HEIGHT, GOAL_EXPLORE, GOAL_NONE,
+};
 
 const ROWS: usize = 120;
 const COLS: usize = 160;
@@ -45,6 +47,10 @@ fn floor() -> Floor {
 
 /// One policy step on the synthetic floor, the agent at its centre with the given heading.
 fn step_on(policy: &mut Policy, f: &Floor, step: u32, yaw: f32) -> GoalOut {
+    step_for(policy, f, step, yaw, BED)
+}
+
+fn step_for(policy: &mut Policy, f: &Floor, step: u32, yaw: f32, target: u8) -> GoalOut {
     let summary = MapSummary {
         explored_growth: 0.0,
         ..MapSummary::default()
@@ -52,7 +58,7 @@ fn step_on(policy: &mut Policy, f: &Floor, step: u32, yaw: f32) -> GoalOut {
     let out = policy.step(&StepInput {
         episode_id: 1,
         step,
-        target: BED,
+        target,
         map: MapWindow {
             cells: &f.cells,
             rows: ROWS,
@@ -124,4 +130,21 @@ fn leaving_wanted_without_a_flight_sends_the_agent_towards_stair_evidence() {
         (on.x - east_edge).abs() < 0.5,
         "ranked for stairs, the frontier by the stair cells wins: {on:?}"
     );
+}
+
+#[test]
+fn the_camera_tilts_down_while_the_way_wanted_is_down() {
+    let mut cfg = Config::default();
+    cfg.decider.look_around_deg = 0.0;
+    cfg.decider.down_tilt_deg = -30.0;
+    let f = floor();
+    // A sofa's usual floor is the ground floor: on a floor not known to be it, the way is down.
+    let mut policy = Policy::new(PolicyConfig::from_config(&cfg, false));
+    assert_eq!(step_for(&mut policy, &f, 0, 0.0, category::SOFA).camera_tilt, -1);
+    // A bed's is upstairs: level, to see a flight going up.
+    let mut policy = Policy::new(PolicyConfig::from_config(&cfg, false));
+    assert_eq!(step_for(&mut policy, &f, 0, 0.0, BED).camera_tilt, 0);
+    cfg.decider.down_tilt_deg = 0.0;
+    let mut policy = Policy::new(PolicyConfig::from_config(&cfg, false));
+    assert_eq!(step_for(&mut policy, &f, 0, 0.0, category::SOFA).camera_tilt, 0);
 }

@@ -35,6 +35,7 @@ pub fn nav_params(cfg: &Config) -> NavParams {
     p.discrete.clearance_band_cells = (cfg.planner.clearance_cost_band_m / res).round() as usize;
     p.discrete.clearance_weight = cfg.planner.clearance_cost_weight;
     p.discrete.aim_cells = (cfg.planner.aim_m / res).round() as usize;
+    p.discrete.aim_within_rad = cfg.planner.aim_within_deg.to_radians();
     p.discrete.stall_stop_cells = cfg.planner.stall_stop_m / res;
     p.discrete.approach_stop_cells = cfg.planner.approach_stop_m / res;
     p.pursuit.stop_radius_cells = cfg.planner.stop_radius_m / res;
@@ -56,8 +57,8 @@ pub fn direct_action(x: f32, y: f32, yaw: f32, gx: f32, gy: f32) -> Action {
 
 /// Yaw rate of the real-time look-around turn when the decider has no goal (rad/s).
 const LOOK_AROUND_YAW_RATE: f32 = 0.5;
-/// One Habitat LOOK_UP / LOOK_DOWN, degrees.
-const TILT_DEG: f32 = 30.0;
+/// Habitat's camera tilts at most two LOOK_DOWN / LOOK_UP (60 degrees) either way.
+const MAX_TILTS: i32 = 2;
 
 pub fn goal_spec(g: &NavGoal) -> Option<GoalSpec> {
     if matches!(g.kind, GOAL_NONE | GOAL_STOP)
@@ -144,8 +145,7 @@ fn lockstep(
     let (mut answered, mut episode, mut seq) = (0u64, u32::MAX, 0u64);
     let mut hist = LatencyHistogram::default();
     let mut prof = Profiler::new("planner", &cfg.profile);
-    // Camera tilt in whole Habitat tilts (30 degrees): wanted, and as commanded this episode.
-    let tilts_wanted = (cfg.planner.camera_tilt_deg / TILT_DEG).round() as i32;
+    // Camera tilt in whole Habitat tilts (30 degrees) as commanded this episode.
     let mut tilts = 0i32;
     let sp_plan = prof.span(
         "tick",
@@ -183,6 +183,7 @@ fn lockstep(
             episode = m.header.episode.episode_id;
             tilts = 0;
         }
+        let tilts_wanted = i32::from(g.camera_tilt).clamp(-MAX_TILTS, MAX_TILTS);
         let action = match (g.kind, goal_spec(&g)) {
             (GOAL_STOP, _) => Action::Stop,
             _ if tilts != tilts_wanted => {

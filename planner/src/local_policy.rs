@@ -98,6 +98,9 @@ pub struct DiscreteParams {
     /// ring cell one step away swings from side to side with the field's cell-scale noise,
     /// and each swing past the dead band costs a turn. 0 = steer at the short-term goal.
     pub aim_cells: usize,
+    /// The aim is used only beyond the short-term goal and within this angle of it (seen from
+    /// the agent); at PI or more, always.
+    pub aim_within_rad: f32,
     /// STOP at a target goal from up to this far (cells) when no cell on the ring is nearer
     /// to it: the agent stands as close as the inflated map lets it, and walking on would
     /// only lead away and back.
@@ -120,6 +123,7 @@ impl Default for DiscreteParams {
             clearance_band_cells: 4,
             clearance_weight: 1.0,
             aim_cells: 20,
+            aim_within_rad: PI / 4.0,
             stall_stop_cells: 10.0,
             approach_stop_cells: 16.0,
         }
@@ -299,8 +303,9 @@ impl DiscretePolicy {
                 |(r, c): (isize, isize)| (r as f32 + 0.5 - pose.y).atan2(c as f32 + 0.5 - pose.x);
             let reach =
                 |(r, c): (isize, isize)| (c as f32 + 0.5 - pose.x).hypot(r as f32 + 0.5 - pose.y);
-            let ahead = reach(aim) >= reach((r, c))
-                && wrap(bearing(aim) - bearing((r, c))).abs() <= PI / 4.0;
+            let ahead = p.aim_within_rad >= PI
+                || (reach(aim) >= reach((r, c))
+                    && wrap(bearing(aim) - bearing((r, c))).abs() <= p.aim_within_rad);
             if ahead {
                 aim
             } else {

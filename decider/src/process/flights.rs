@@ -16,6 +16,11 @@ const JOIN_M: f32 = 0.5;
 /// Stair cells this far above (below) the floor belong to a flight going up (down); cells within
 /// it of the floor can be the level end of either.
 const SPLIT_M: f32 = 0.4;
+/// Stair cells this many cells apart (0.3 m, a tread) still belong to one flight. Looking down
+/// a flight from near its head, each tread's nosing hides the back of the tread below: the map
+/// holds a stripe of one or two cells per tread, 0.28 m apart (val 00088: a flight beside the start,
+/// in stripes from step 11, never told apart as one).
+const GAP_CELLS: i32 = 6;
 /// Fewer cells than this are not a flight.
 const MIN_CELLS: usize = 10;
 /// The two ends must differ by this much for the direction to be read off the heights.
@@ -170,8 +175,8 @@ pub(super) fn flights(w: &MapWindow, stairs: &[u8], heights: &[u8], min_points: 
     out
 }
 
-/// 8-connected components of the cells for which `member` holds, neighbours joined where
-/// `joined` says so.
+/// Components of the cells for which `member` holds, cells up to [`GAP_CELLS`] apart joined
+/// where `joined` says so.
 fn components(
     rows: usize,
     cols: usize,
@@ -191,8 +196,8 @@ fn components(
         while let Some(i) = stack.pop() {
             cells.push(i);
             let (r, c) = (i / cols, i % cols);
-            for dr in -1i32..=1 {
-                for dc in -1i32..=1 {
+            for dr in -GAP_CELLS..=GAP_CELLS {
+                for dc in -GAP_CELLS..=GAP_CELLS {
                     let (nr, nc) = (r as i32 + dr, c as i32 + dc);
                     if nr < 0 || nc < 0 || nr as usize >= rows || nc as usize >= cols {
                         continue;

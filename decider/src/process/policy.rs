@@ -13,7 +13,7 @@ use mfnp_shared::msg::{
 use super::map_features::{mapped_flights, region_among, surroundings, target_cells, MapWindow};
 pub use super::policy_config::PolicyConfig;
 use super::policy_config::ENTRANCE_RADIUS_M;
-use super::way;
+use super::way::{self, Way};
 use crate::candidates::{Candidate, CandidateSelector, LlmPick, Selection};
 use crate::inter_floor::{Direction, FloorGoal, FloorObservation, FloorState, InterFloor};
 use crate::look_around::LookAround;
@@ -46,6 +46,8 @@ pub struct GoalOut {
     pub stop_at_goal: bool,
     pub block: Option<(Point2, f32)>,
     pub epoch: u32,
+    /// Camera tilt wanted, whole 30-degree tilts (negative down); set in `finish`.
+    pub camera_tilt: i8,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -94,6 +96,8 @@ pub struct Policy {
     frontier_ns: Option<u64>,
     /// The turn on the spot at the start and on each new floor.
     look: LookAround,
+    /// Camera tilt for the goals, whole tilts: down while the way wanted is down.
+    tilt: i8,
 }
 
 /// A flight mapped now is the one being walked to if its entrance moved less than this.
@@ -151,6 +155,7 @@ impl Policy {
             visited_z: Vec::new(),
             frontier_ns: None,
             look,
+            tilt: 0,
         }
     }
 
@@ -232,6 +237,7 @@ impl Policy {
                 stop_at_goal: true,
                 block: None,
                 epoch: 0,
+                camera_tilt: 0,
             };
             return self.finish(goal, events, vlm_check, llm_candidates);
         }
@@ -268,6 +274,10 @@ impl Policy {
             way::unvisited_direction(&self.visited_z, inp.floor_z),
             usual,
         );
+        self.tilt = match way {
+            Way::Only(Direction::Down) | Way::Rather(Direction::Down) => self.cfg.down_tilt,
+            _ => 0,
+        };
         let region = region_among(
             &inp.map,
             found.as_deref(),
@@ -304,6 +314,7 @@ impl Policy {
                     stop_at_goal: false,
                     block: None,
                     epoch: 0,
+                    camera_tilt: 0,
                 };
                 return self.finish(goal, events, vlm_check, llm_candidates);
             }
@@ -335,6 +346,7 @@ impl Policy {
                         .filter(|b| b.0 == inp.floor)
                         .map(|(_, p, r)| (p, r)),
                     epoch: 0,
+                    camera_tilt: 0,
                 };
                 return self.finish(goal, events, vlm_check, llm_candidates);
             }
@@ -355,6 +367,7 @@ impl Policy {
                 stop_at_goal: false,
                 block: None,
                 epoch: 0,
+                camera_tilt: 0,
             };
             return self.finish(goal, events, vlm_check, llm_candidates);
         }
@@ -425,6 +438,7 @@ impl Policy {
                             stop_at_goal: false,
                             block: None,
                             epoch: 0,
+                            camera_tilt: 0,
                         };
                         return self.finish(goal, events, vlm_check, llm_candidates);
                     }
@@ -453,6 +467,7 @@ impl Policy {
                 stop_at_goal: false,
                 block: None,
                 epoch: 0,
+                camera_tilt: 0,
             },
             None => GoalOut {
                 kind: GOAL_NONE,
@@ -461,6 +476,7 @@ impl Policy {
                 stop_at_goal: false,
                 block: None,
                 epoch: 0,
+                camera_tilt: 0,
             },
         };
         self.finish(goal, events, vlm_check, llm_candidates)
@@ -603,6 +619,7 @@ impl Policy {
             ));
         }
         goal.epoch = self.epoch;
+        goal.camera_tilt = self.tilt;
         StepOutput {
             goal,
             events,

@@ -42,6 +42,8 @@ pub struct PolicyConfig {
     pub look_around_deg: f32,
     /// ... and again on arriving on a new floor.
     pub look_on_new_floor: bool,
+    /// Camera tilt while the way wanted is down, whole 30-degree tilts (negative down).
+    pub down_tilt: i8,
 }
 
 impl PolicyConfig {
@@ -107,6 +109,7 @@ impl PolicyConfig {
             entrance_reached_m: ENTRANCE_RADIUS_M + cfg.planner.stop_radius_m + 0.1,
             look_around_deg: d.look_around_deg,
             look_on_new_floor: d.look_on_new_floor,
+            down_tilt: (d.down_tilt_deg / 30.0).round().clamp(-2.0, 0.0) as i8,
         }
     }
 }

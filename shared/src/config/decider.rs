@@ -22,6 +22,11 @@ pub struct DeciderConfig {
     pub look_around_deg: f32,
     /// Turn on the spot again on arriving on a new floor.
     pub look_on_new_floor: bool,
+    /// Camera tilt while the way wanted is down (to the target's usual floor or to floors not
+    /// visited), degrees in whole 30-degree tilts, negative down; level otherwise. A level
+    /// camera at 0.88 m never sees a flight going down from near its head (the flight falls
+    /// about as steeply as the view's lower edge), a tilted one cannot see a flight going up.
+    pub down_tilt_deg: f32,
     /// Re-select the exploration goal every N steps.
     pub replan_every: u32,
     /// Drop frontier goals that going there did not clear: reached twice, or held for a
@@ -49,6 +54,7 @@ impl Default for DeciderConfig {
             frontier_pocket_m2: 1.0,
             look_around_deg: 300.0,
             look_on_new_floor: true,
+            down_tilt_deg: -30.0,
             replan_every: 10,
             spent_goals: true,
             seek_stairs: true,
@@ -215,7 +221,12 @@ impl DeciderConfig {
             0.0,
             10.0,
         );
-        p.range("decider.look_around_deg", self.look_around_deg as f64, 0.0, 720.0);
+        p.range(
+            "decider.look_around_deg",
+            self.look_around_deg as f64,
+            0.0,
+            720.0,
+        );
         if self.replan_every == 0 {
             p.add("decider.replan_every", "must be >= 1");
         }

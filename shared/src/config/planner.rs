@@ -30,17 +30,16 @@ pub struct PlannerConfig {
     /// short-term goal, not at the short-term goal one step ahead (fewer zigzag turns).
     /// 0 = steer at the short-term goal.
     pub aim_m: f32,
+    /// ... used only when it lies beyond the short-term goal and within this angle of it; 180
+    /// = always. A way bending back past the agent puts the aim beside it, where its bearing
+    /// can fall between two whole turns.
+    pub aim_within_deg: f32,
     /// Lockstep: STOP at an object goal from up to this far when no step brings the agent
     /// nearer (it stands as close as the inflated map lets it).
     pub stall_stop_m: f32,
     /// Lockstep: an object goal cut off by the map is approached at the nearest reachable
     /// point; STOP there when that point is at most this far from the goal. 0 = never.
     pub approach_stop_m: f32,
-    /// Lockstep: tilt the camera this far (negative looks down) before the first move of an
-    /// episode, in whole 30-degree LOOK_DOWN / LOOK_UP actions. Looking down shows the floor
-    /// close by and a flight going down from its head, which a level camera at 0.88 m never
-    /// sees (its lower edge is 32 degrees down, a flight falls about as steeply).
-    pub camera_tilt_deg: f32,
     /// Velocity limits (trot); the stair gait limits are the Go1's own.
     pub max_vx: f32,
     pub max_vy: f32,
@@ -60,9 +59,9 @@ impl Default for PlannerConfig {
             clearance_cost_band_m: 0.2,
             clearance_cost_weight: 1.0,
             aim_m: 1.0,
+            aim_within_deg: 45.0,
             stall_stop_m: 0.5,
             approach_stop_m: 0.8,
-            camera_tilt_deg: 0.0,
             max_vx: 0.6,
             max_vy: 0.3,
             max_yaw_rate: 1.2,
@@ -111,18 +110,18 @@ impl PlannerConfig {
             10.0,
         );
         p.range("planner.aim_m", self.aim_m as f64, 0.0, 5.0);
+        p.range(
+            "planner.aim_within_deg",
+            self.aim_within_deg as f64,
+            0.0,
+            180.0,
+        );
         p.range("planner.stall_stop_m", self.stall_stop_m as f64, 0.0, 2.0);
         p.range(
             "planner.approach_stop_m",
             self.approach_stop_m as f64,
             0.0,
             2.0,
-        );
-        p.range(
-            "planner.camera_tilt_deg",
-            self.camera_tilt_deg as f64,
-            -60.0,
-            60.0,
         );
         p.range("planner.max_vx", self.max_vx as f64, 0.0, 1.5);
         p.range("planner.max_vy", self.max_vy as f64, 0.0, 1.0);

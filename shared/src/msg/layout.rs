@@ -70,9 +70,9 @@ pub fn all_layouts() -> Vec<Layout> {
             quaternion: [f32; 4], gyro: [f32; 3], accel: [f32; 3], foot_force: [i16; 4], mode: u8,
             gait: u8, battery_soc: u8, link: u8, on_stairs: u8, _pad: [u8; 7], state_age_ns: u64,
         }),
-        layout!(NavGoal, "mfnp::NavGoal.v1", {
+        layout!(NavGoal, "mfnp::NavGoal.v2", {
             seq: u64, stamp_ns: u64, episode: EpisodeStep, kind: u8, stop_at_goal: u8,
-            _pad: [u8; 2], floor: i32, x: f32, y: f32, radius_m: f32, block_x: f32, block_y: f32,
+            camera_tilt: i8, _pad: u8, floor: i32, x: f32, y: f32, radius_m: f32, block_x: f32, block_y: f32,
             block_radius_m: f32, epoch: u32, _pad2: u32,
         }),
         layout!(NavCmd, "mfnp::NavCmd.v1", {
@@ -94,7 +94,7 @@ pub fn service_payloads() -> Vec<(services::PubSubSpec, &'static str)> {
         (services::MAP_FULL, "mfnp::FullMap.v2"),
         (services::MAP_SUMMARY, "mfnp::MapSummary.v1"),
         (services::ROBOT_STATE, "mfnp::RobotState.v1"),
-        (services::NAV_GOAL, "mfnp::NavGoal.v1"),
+        (services::NAV_GOAL, "mfnp::NavGoal.v2"),
         (services::NAV_CMD, "mfnp::NavCmd.v1"),
         (services::POLICY_EVENTS, "mfnp::PolicyEvent.v1"),
     ]
@@ -173,7 +173,8 @@ pub fn render_markdown() -> String {
     );
     s.push_str("- `NavCmd.kind`: 0 stand, 1 velocity, 2 discrete action. `NavCmd.action`: 0 STOP, 1 MOVE_FORWARD,\n");
     s.push_str("  2 TURN_LEFT, 3 TURN_RIGHT, 4 LOOK_UP, 5 LOOK_DOWN (Habitat ids). `gait`: 1 trot, 3 stairs.\n");
-    s.push_str("- `NavGoal.kind`: 0 none, 1 explore, 2 object, 3 stairs entry, 4 stairs traverse, 5 stop.\n");
+    s.push_str("- `NavGoal.kind`: 0 none (turn in place and look), 1 explore, 2 object, 3 stairs entry, 4 stairs traverse, 5 stop.\n");
+    s.push_str("- `NavGoal.camera_tilt`: whole 30-degree tilts, negative down; the lockstep planner tilts the camera before it moves, a fixed camera ignores it.\n");
     s.push_str("- `RobotState.link`: 0 ok, 1 lost, 2 waiting for the first datagram.\n");
     s.push_str(
         "- Times are CLOCK_MONOTONIC nanoseconds (one clock for every process on the machine).\n",

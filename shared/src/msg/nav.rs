@@ -18,7 +18,7 @@ pub const GOAL_STOP: u8 = 5;
 
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
-#[type_name("mfnp::NavGoal.v1")]
+#[type_name("mfnp::NavGoal.v2")]
 pub struct NavGoal {
     pub seq: u64,
     pub stamp_ns: u64,
@@ -26,7 +26,11 @@ pub struct NavGoal {
     pub kind: u8,
     /// 1: the planner may call STOP when it reaches the goal (object goals).
     pub stop_at_goal: u8,
-    pub _pad: [u8; 2],
+    /// Camera tilt wanted, in whole Habitat tilts of 30 degrees (negative looks down). The
+    /// lockstep planner issues LOOK_DOWN / LOOK_UP until the camera is there before it moves;
+    /// a fixed camera (the Go1's) ignores it.
+    pub camera_tilt: i8,
+    pub _pad: u8,
     pub floor: i32,
     pub x: f32,
     pub y: f32,
