@@ -140,11 +140,17 @@ fn the_camera_tilts_down_while_the_way_wanted_is_down() {
     let f = floor();
     // A sofa's usual floor is the ground floor: on a floor not known to be it, the way is down.
     let mut policy = Policy::new(PolicyConfig::from_config(&cfg, false));
-    assert_eq!(step_for(&mut policy, &f, 0, 0.0, category::SOFA).camera_tilt, -1);
+    assert_eq!(
+        step_for(&mut policy, &f, 0, 0.0, category::SOFA).camera_tilt,
+        -1
+    );
     // A bed's is upstairs: level, to see a flight going up.
     let mut policy = Policy::new(PolicyConfig::from_config(&cfg, false));
     assert_eq!(step_for(&mut policy, &f, 0, 0.0, BED).camera_tilt, 0);
     cfg.decider.down_tilt_deg = 0.0;
     let mut policy = Policy::new(PolicyConfig::from_config(&cfg, false));
-    assert_eq!(step_for(&mut policy, &f, 0, 0.0, category::SOFA).camera_tilt, 0);
+    assert_eq!(
+        step_for(&mut policy, &f, 0, 0.0, category::SOFA).camera_tilt,
+        0
+    );
 }

@@ -16,7 +16,7 @@ const JOIN_M: f32 = 0.5;
 /// Stair cells this far above (below) the floor belong to a flight going up (down); cells within
 /// it of the floor can be the level end of either.
 const SPLIT_M: f32 = 0.4;
-/// Stair cells this many cells apart (0.3 m, a tread) still belong to one flight. Looking down
+/// Stair cells of a flight down this many cells apart (0.3 m, a tread) still belong to it. Looking down
 /// a flight from near its head, each tread's nosing hides the back of the tread below: the map
 /// holds a stripe of one or two cells per tread, 0.28 m apart (val 00088: a flight beside the start,
 /// in stripes from step 11, never told apart as one).
@@ -168,18 +168,26 @@ pub(super) fn flights(w: &MapWindow, stairs: &[u8], heights: &[u8], min_points: 
         };
         let height = |i: usize| stair_height_m(heights[i]).unwrap_or(0.0);
         let joined = |i: usize, j: usize| (height(i) - height(j)).abs() <= JOIN_M;
-        for cells in components(w.rows, w.cols, member, joined) {
+        // Only a flight going down is seen in stripes (from above, treads hide treads); a flight
+        // up shows its risers. Bridging gaps there joined a flight up with the top of the one
+        // down beside it, and climbs ran at a far end off the flight (tuning: 7 climbs timed out).
+        let reach = match direction {
+            Direction::Up => 1,
+            Direction::Down => GAP_CELLS,
+        };
+        for cells in components(w.rows, w.cols, reach, member, joined) {
             out.extend(classify(w, heights, &cells).filter(|f| f.direction == direction));
         }
     }
     out
 }
 
-/// Components of the cells for which `member` holds, cells up to [`GAP_CELLS`] apart joined
-/// where `joined` says so.
+/// Components of the cells for which `member` holds, cells up to `reach` apart (1: 8-connected)
+/// joined where `joined` says so.
 fn components(
     rows: usize,
     cols: usize,
+    reach: i32,
     member: impl Fn(usize) -> bool,
     joined: impl Fn(usize, usize) -> bool,
 ) -> Vec<Vec<usize>> {
@@ -196,8 +204,8 @@ fn components(
         while let Some(i) = stack.pop() {
             cells.push(i);
             let (r, c) = (i / cols, i % cols);
-            for dr in -GAP_CELLS..=GAP_CELLS {
-                for dc in -GAP_CELLS..=GAP_CELLS {
+            for dr in -reach..=reach {
+                for dc in -reach..=reach {
                     let (nr, nc) = (r as i32 + dr, c as i32 + dc);
                     if nr < 0 || nc < 0 || nr as usize >= rows || nc as usize >= cols {
                         continue;
