@@ -144,6 +144,12 @@ fn the_camera_tilts_down_while_the_way_wanted_is_down() {
         step_for(&mut policy, &f, 0, 0.0, category::SOFA).camera_tilt,
         -1
     );
+    // A TV's is the ground floor too, but a tilted camera would not see one on a wall.
+    let mut policy = Policy::new(PolicyConfig::from_config(&cfg, false));
+    assert_eq!(
+        step_for(&mut policy, &f, 0, 0.0, category::TV_MONITOR).camera_tilt,
+        0
+    );
     // A bed's is upstairs: level, to see a flight going up.
     let mut policy = Policy::new(PolicyConfig::from_config(&cfg, false));
     assert_eq!(step_for(&mut policy, &f, 0, 0.0, BED).camera_tilt, 0);

@@ -100,6 +100,10 @@ pub struct Policy {
     tilt: i8,
 }
 
+/// Targets usually mounted above the camera (0.88 m): a camera tilted 30 degrees down sees
+/// nothing higher than itself nearer than about 10 m.
+const MOUNTED_HIGH: [u8; 1] = [category::TV_MONITOR];
+
 /// A flight mapped now is the one being walked to if its entrance moved less than this.
 const REFINE_WITHIN_M: f32 = 1.5;
 
@@ -274,9 +278,18 @@ impl Policy {
             way::unvisited_direction(&self.visited_z, inp.floor_z),
             usual,
         );
-        self.tilt = match way {
-            Way::Only(Direction::Down) | Way::Rather(Direction::Down) => self.cfg.down_tilt,
-            _ => 0,
+        // Down while the way is down, for a flight down seen from near its head; but a target
+        // mounted high is out of a tilted camera's view, so for one the camera is tilted only
+        // while a flight down is what is looked for or walked to.
+        let way_down = matches!(
+            way,
+            Way::Only(Direction::Down) | Way::Rather(Direction::Down)
+        );
+        let for_flight = self.seek_stairs || on_the_way == Some(Direction::Down);
+        self.tilt = if way_down && (for_flight || !MOUNTED_HIGH.contains(&inp.target)) {
+            self.cfg.down_tilt
+        } else {
+            0
         };
         let region = region_among(
             &inp.map,

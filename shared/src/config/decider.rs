@@ -26,6 +26,7 @@ pub struct DeciderConfig {
     /// visited), degrees in whole 30-degree tilts, negative down; level otherwise. A level
     /// camera at 0.88 m never sees a flight going down from near its head (the flight falls
     /// about as steeply as the view's lower edge), a tilted one cannot see a flight going up.
+    /// For a target mounted high (a TV) only while a flight down is looked for or walked to.
     pub down_tilt_deg: f32,
     /// Re-select the exploration goal every N steps.
     pub replan_every: u32,
