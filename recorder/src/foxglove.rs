@@ -277,7 +277,8 @@ pub fn summary_json(s: &MapSummary) -> Value {
 pub fn goal_json(g: &NavGoal) -> Value {
     json!({
         "seq": g.seq, "stamp_ns": g.stamp_ns, "episode": episode(&g.episode), "kind": g.kind,
-        "stop_at_goal": g.stop_at_goal, "floor": g.floor, "x": g.x, "y": g.y,
+        "stop_at_goal": g.stop_at_goal, "camera_tilt": g.camera_tilt, "floor": g.floor,
+        "x": g.x, "y": g.y,
         "radius_m": g.radius_m, "block_x": g.block_x, "block_y": g.block_y,
         "block_radius_m": g.block_radius_m, "epoch": g.epoch
     })

@@ -50,6 +50,21 @@ pub struct GoalOut {
     pub camera_tilt: i8,
 }
 
+impl GoalOut {
+    /// No place to go: the planner turns in place and looks.
+    fn turn_in_place(agent: Point2) -> Self {
+        GoalOut {
+            kind: GOAL_NONE,
+            point: agent,
+            radius_m: 0.0,
+            stop_at_goal: false,
+            block: None,
+            epoch: 0,
+            camera_tilt: 0,
+        }
+    }
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct EventOut {
     pub kind: EventKind,
@@ -373,15 +388,7 @@ impl Policy {
 
         // 3. A turn on the spot first, so the first frontiers are picked from all around.
         if self.look.update(inp.agent_yaw) {
-            let goal = GoalOut {
-                kind: GOAL_NONE,
-                point: inp.agent,
-                radius_m: 0.0,
-                stop_at_goal: false,
-                block: None,
-                epoch: 0,
-                camera_tilt: 0,
-            };
+            let goal = GoalOut::turn_in_place(inp.agent);
             return self.finish(goal, events, vlm_check, llm_candidates);
         }
 
@@ -482,15 +489,7 @@ impl Policy {
                 epoch: 0,
                 camera_tilt: 0,
             },
-            None => GoalOut {
-                kind: GOAL_NONE,
-                point: inp.agent,
-                radius_m: 0.0,
-                stop_at_goal: false,
-                block: None,
-                epoch: 0,
-                camera_tilt: 0,
-            },
+            None => GoalOut::turn_in_place(inp.agent),
         };
         self.finish(goal, events, vlm_check, llm_candidates)
     }
