@@ -4,7 +4,7 @@
 //! beside it at one height: the edge of a flight, too little to be told apart as one).
 
 use mfnp_decider::process::map_features::MapWindow;
-use mfnp_decider::process::policy::{GoalOut, Policy, PolicyConfig, StepInput};
+use mfnp_decider::process::policy::{GoalOut, Policy, PolicyConfig, StepInput, StepOutput};
 use mfnp_decider::Point2;
 use mfnp_shared::category;
 use mfnp_shared::config::Config;
@@ -47,15 +47,15 @@ fn floor() -> Floor {
 
 /// One policy step on the synthetic floor, the agent at its centre with the given heading.
 fn step_on(policy: &mut Policy, f: &Floor, step: u32, yaw: f32) -> GoalOut {
-    step_for(policy, f, step, yaw, BED)
+    step_for(policy, f, step, yaw, BED).goal
 }
 
-fn step_for(policy: &mut Policy, f: &Floor, step: u32, yaw: f32, target: u8) -> GoalOut {
+fn step_for(policy: &mut Policy, f: &Floor, step: u32, yaw: f32, target: u8) -> StepOutput {
     let summary = MapSummary {
         explored_growth: 0.0,
         ..MapSummary::default()
     };
-    let out = policy.step(&StepInput {
+    policy.step(&StepInput {
         episode_id: 1,
         step,
         target,
@@ -75,8 +75,7 @@ fn step_for(policy: &mut Policy, f: &Floor, step: u32, yaw: f32, target: u8) -> 
         agent: Point2::new(60.5 * RES, 60.5 * RES),
         agent_yaw: yaw,
         on_stairs: false,
-    });
-    out.goal
+    })
 }
 
 /// Runs the policy to a step well inside the decision window and returns the exploration goal.

@@ -296,9 +296,9 @@ impl DiscretePolicy {
                 p.aim_cells,
                 Some((pose.x, pose.y)),
             );
-            // Only an aim beyond the ring and within 45 degrees of the short-term goal: a way that
-            // bends back past the agent would put the aim beside it, where the bearing can sit
-            // between two whole turns on either side of the dead band and the agent spins.
+            // Only an aim beyond the ring and within `aim_within_rad` of the short-term goal: a way
+            // that bends back past the agent would put the aim beside it, where the bearing can
+            // sit between two whole turns on either side of the dead band and the agent spins.
             let bearing =
                 |(r, c): (isize, isize)| (r as f32 + 0.5 - pose.y).atan2(c as f32 + 0.5 - pose.x);
             let reach =

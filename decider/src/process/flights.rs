@@ -16,10 +16,10 @@ const JOIN_M: f32 = 0.5;
 /// Stair cells this far above (below) the floor belong to a flight going up (down); cells within
 /// it of the floor can be the level end of either.
 const SPLIT_M: f32 = 0.4;
-/// Stair cells of a flight down this many cells apart (0.3 m, a tread) still belong to it. Looking down
-/// a flight from near its head, each tread's nosing hides the back of the tread below: the map
-/// holds a stripe of one or two cells per tread, 0.28 m apart (val 00088: a flight beside the start,
-/// in stripes from step 11, never told apart as one).
+/// Stair cells of a flight down this many cells apart (0.3 m, a tread) still belong to it.
+/// Looking down a flight from near its head, each tread's nosing hides the back of the tread
+/// below: the map holds a stripe of one or two cells per tread, 0.28 m apart (val 00088: a
+/// flight beside the start, in stripes from step 11, never told apart as one).
 const GAP_CELLS: i32 = 6;
 /// Fewer cells than this are not a flight.
 const MIN_CELLS: usize = 10;

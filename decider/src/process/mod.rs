@@ -228,7 +228,7 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
             block_y: g.block.map_or(0.0, |b| b.0.y),
             block_radius_m: g.block.map_or(0.0, |b| b.1),
             epoch: g.epoch,
-            camera_tilt: g.camera_tilt,
+            camera_tilt: out.camera_tilt,
             ..NavGoal::default()
         });
         let sent = prof.record_since(sp_decide, step_start);

@@ -13,7 +13,7 @@ use mfnp_shared::msg::{
 use super::map_features::{mapped_flights, region_among, surroundings, target_cells, MapWindow};
 pub use super::policy_config::PolicyConfig;
 use super::policy_config::ENTRANCE_RADIUS_M;
-use super::way::{self, Way};
+use super::way;
 use crate::candidates::{Candidate, CandidateSelector, LlmPick, Selection};
 use crate::inter_floor::{Direction, FloorGoal, FloorObservation, FloorState, InterFloor};
 use crate::look_around::LookAround;
@@ -46,8 +46,6 @@ pub struct GoalOut {
     pub stop_at_goal: bool,
     pub block: Option<(Point2, f32)>,
     pub epoch: u32,
-    /// Camera tilt wanted, whole 30-degree tilts (negative down); set in `finish`.
-    pub camera_tilt: i8,
 }
 
 impl GoalOut {
@@ -60,7 +58,6 @@ impl GoalOut {
             stop_at_goal: false,
             block: None,
             epoch: 0,
-            camera_tilt: 0,
         }
     }
 }
@@ -79,6 +76,8 @@ pub struct StepOutput {
     pub vlm_check: Option<u64>,
     /// Candidates eligible for an LLM ranking, with the set id to tag the answer.
     pub llm_candidates: Option<(u64, Vec<Candidate>)>,
+    /// Camera tilt wanted, whole 30-degree tilts (negative down).
+    pub camera_tilt: i8,
 }
 
 pub struct Policy {
@@ -114,10 +113,6 @@ pub struct Policy {
     /// Camera tilt for the goals, whole tilts: down while the way wanted is down.
     tilt: i8,
 }
-
-/// Targets usually mounted above the camera (0.88 m): a camera tilted 30 degrees down sees
-/// nothing higher than itself nearer than about 10 m.
-const MOUNTED_HIGH: [u8; 1] = [category::TV_MONITOR];
 
 /// A flight mapped now is the one being walked to if its entrance moved less than this.
 const REFINE_WITHIN_M: f32 = 1.5;
@@ -256,7 +251,6 @@ impl Policy {
                 stop_at_goal: true,
                 block: None,
                 epoch: 0,
-                camera_tilt: 0,
             };
             return self.finish(goal, events, vlm_check, llm_candidates);
         }
@@ -293,19 +287,8 @@ impl Policy {
             way::unvisited_direction(&self.visited_z, inp.floor_z),
             usual,
         );
-        // Down while the way is down, for a flight down seen from near its head; but a target
-        // mounted high is out of a tilted camera's view, so for one the camera is tilted only
-        // while a flight down is what is looked for or walked to.
-        let way_down = matches!(
-            way,
-            Way::Only(Direction::Down) | Way::Rather(Direction::Down)
-        );
         let for_flight = self.seek_stairs || on_the_way == Some(Direction::Down);
-        self.tilt = if way_down && (for_flight || !MOUNTED_HIGH.contains(&inp.target)) {
-            self.cfg.down_tilt
-        } else {
-            0
-        };
+        self.tilt = way::camera_tilt(way, for_flight, inp.target, self.cfg.down_tilt);
         let region = region_among(
             &inp.map,
             found.as_deref(),
@@ -342,7 +325,6 @@ impl Policy {
                     stop_at_goal: false,
                     block: None,
                     epoch: 0,
-                    camera_tilt: 0,
                 };
                 return self.finish(goal, events, vlm_check, llm_candidates);
             }
@@ -374,7 +356,6 @@ impl Policy {
                         .filter(|b| b.0 == inp.floor)
                         .map(|(_, p, r)| (p, r)),
                     epoch: 0,
-                    camera_tilt: 0,
                 };
                 return self.finish(goal, events, vlm_check, llm_candidates);
             }
@@ -458,7 +439,6 @@ impl Policy {
                             stop_at_goal: false,
                             block: None,
                             epoch: 0,
-                            camera_tilt: 0,
                         };
                         return self.finish(goal, events, vlm_check, llm_candidates);
                     }
@@ -487,7 +467,6 @@ impl Policy {
                 stop_at_goal: false,
                 block: None,
                 epoch: 0,
-                camera_tilt: 0,
             },
             None => GoalOut::turn_in_place(inp.agent),
         };
@@ -631,12 +610,12 @@ impl Policy {
             ));
         }
         goal.epoch = self.epoch;
-        goal.camera_tilt = self.tilt;
         StepOutput {
             goal,
             events,
             vlm_check,
             llm_candidates,
+            camera_tilt: self.tilt,
         }
     }
 }

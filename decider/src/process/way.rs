@@ -52,6 +52,25 @@ pub(super) fn choose(
     }
 }
 
+/// Targets usually mounted above the camera (0.88 m): a camera tilted 30 degrees down sees
+/// nothing higher than itself nearer than about 10 m.
+const MOUNTED_HIGH: [u8; 1] = [mfnp_shared::category::TV_MONITOR];
+
+/// The camera tilt (whole tilts) for `way`: `down_tilt` while the way is down, for a flight down
+/// seen from near its head; for a target mounted high only while a flight down is looked for or
+/// walked to (`for_flight`), as a tilted camera does not see it. Level otherwise.
+pub(super) fn camera_tilt(way: Way, for_flight: bool, target: u8, down_tilt: i8) -> i8 {
+    let down = matches!(
+        way,
+        Way::Only(Direction::Down) | Way::Rather(Direction::Down)
+    );
+    if down && (for_flight || !MOUNTED_HIGH.contains(&target)) {
+        down_tilt
+    } else {
+        0
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -79,5 +98,16 @@ mod tests {
         assert_eq!(choose(None, None, None), Way::Any);
         assert!(Way::Only(Up).allows(Up) && !Way::Only(Up).allows(Down));
         assert!(Way::Rather(Up).allows(Down) && Way::Any.allows(Down));
+    }
+
+    #[test]
+    fn the_camera_tilts_down_only_with_the_way_and_for_a_tv_only_for_a_flight() {
+        use mfnp_shared::category::{SOFA, TV_MONITOR};
+        use Direction::{Down, Up};
+        assert_eq!(camera_tilt(Way::Rather(Down), false, SOFA, -1), -1);
+        assert_eq!(camera_tilt(Way::Only(Up), true, SOFA, -1), 0);
+        assert_eq!(camera_tilt(Way::Any, true, SOFA, -1), 0);
+        assert_eq!(camera_tilt(Way::Only(Down), false, TV_MONITOR, -1), 0);
+        assert_eq!(camera_tilt(Way::Only(Down), true, TV_MONITOR, -1), -1);
     }
 }
