@@ -66,6 +66,13 @@ impl std::error::Error for MapError {}
 /// A provisional floor whose height moves more than this drops its obstacle evidence.
 const PROVISIONAL_REANCHOR_M: f32 = 0.05;
 
+/// Stair points this close to the camera (horizontally) tell how far the flight under the agent
+/// still rises.
+const NEAR_STAIRS_M: f32 = 2.5;
+/// At most this much of a flight's remaining rise lifts the obstacle band (see `update`): enough
+/// for the last metre of a climb, not so much that the walls beside the flight go unmapped.
+const MAX_OBSTACLE_LIFT_M: f32 = 1.2;
+
 pub struct Mapper {
     params: MapParams,
     channels: Vec<ChannelInfo>,
@@ -87,6 +94,10 @@ pub struct Mapper {
     summary: MapSummary,
     agent_rc: (f32, f32),
     rejected_poses: u64,
+    /// World z of the highest stair point seen near the camera since the ground last went
+    /// down (the last steps of a climb are below the camera's view).
+    near_stair_top_z: Option<f32>,
+    last_ground: f32,
 }
 
 impl Mapper {
@@ -124,6 +135,8 @@ impl Mapper {
             summary,
             agent_rc: (0.0, 0.0),
             rejected_poses: 0,
+            near_stair_top_z: None,
+            last_ground: f32::NEG_INFINITY,
             params,
         })
     }
@@ -242,6 +255,12 @@ impl Mapper {
             (pose.x - half, pose.y - half)
         });
         let floor_changed = self.track_floor(ground);
+        // Going down, the steps seen before are above the agent: they say nothing of what is
+        // ahead.
+        if ground < self.last_ground - PROVISIONAL_REANCHOR_M {
+            self.near_stair_top_z = None;
+        }
+        self.last_ground = ground;
         if self.projector.as_ref().is_none_or(|pr| pr.intrinsics != *k) {
             self.projector = Some(Projector::new(*k));
         }
@@ -259,6 +278,17 @@ impl Mapper {
         let (semantic, stair_height) = rest[2 * nn..].split_at_mut(semantic_len);
         self.bins.reset();
         self.crossed.fill(0);
+        // Mid-climb (a provisional floor follows the agent's ground) the landing ahead is a
+        // floor above the agent's feet and would read as a wall across the top of the flight,
+        // where the agent then stops. The landing lies at most a riser above the flight's
+        // highest step, so the obstacle band starts that much higher while the floor is
+        // provisional. Going down the steps near the camera are below it: no lift.
+        let lift = match self.near_stair_top_z {
+            Some(top) if floor.provisional => (top - ground).clamp(0.0, MAX_OBSTACLE_LIFT_M),
+            _ => 0.0,
+        };
+        tracing::trace!(ground, provisional = floor.provisional, top = ?self.near_stair_top_z, lift, floor = floor.id, "obstacle lift");
+        let near_cells = NEAR_STAIRS_M / res;
         let cfg = PassConfig {
             n,
             cam_col: self.agent_rc.1,
@@ -267,10 +297,11 @@ impl Mapper {
             max_depth: k.max_depth_m,
             range2_m: p.vision_range_m * p.vision_range_m,
             explored_lo: p.explored_min_h_m,
-            obstacle_lo: p.obstacle_min_h_m,
-            obstacle_hi: p.obstacle_max_h_m,
+            obstacle_lo: p.obstacle_min_h_m + lift,
+            obstacle_hi: p.obstacle_max_h_m + lift,
             object_band: (p.object_min_h_m, p.object_max_h_m),
             stairs_band: (p.stairs_min_h_m, p.stairs_max_h_m),
+            near_r2_cells: near_cells * near_cells,
             min_conf: p.min_confidence,
             evidence_before: p.evidence_min_points - 1,
             max_range_carves: p.max_range_carves,
@@ -284,6 +315,7 @@ impl Mapper {
             crossed: &mut self.crossed,
             stairs_box: &mut floor.stairs_box,
             bins: &mut self.bins,
+            near_stair_top: 0,
         };
         let pixels = project(
             &cfg,
@@ -293,6 +325,10 @@ impl Mapper {
             &mut self.row,
             &mut out,
         );
+        if let Some(h) = mfnp_shared::msg::stair_height_m(out.near_stair_top) {
+            let top = floor.height_m + h;
+            self.near_stair_top_z = Some(self.near_stair_top_z.map_or(top, |t| t.max(top)));
+        }
         floor.explored_cells += carve(
             explored,
             n,
@@ -380,6 +416,13 @@ impl Mapper {
         let thr = p.evidence_min_points;
         let stairs_ch = channels::FIRST_OBJECT + p.categories.len();
         let agent = self.agent_rc;
+        // Off the stairs in every floor's map: the new floor's map has not seen the steps under
+        // the agent (below the camera's view), the map of the floor it came from has.
+        let off_stairs = settled.is_some()
+            && !self
+                .floors
+                .iter()
+                .any(|g| near_stairs(g, stairs_ch, agent, thr));
         let f = &mut self.floors[self.current];
         if f.provisional {
             // Obstacles are heights above the floor: those marked against another reference
@@ -393,7 +436,7 @@ impl Mapper {
                 f.data[last * n2..].fill(0);
             }
             f.height_m = ground;
-            if settled.is_some() && !near_stairs(f, stairs_ch, agent, thr) {
+            if off_stairs {
                 f.provisional = false;
             }
         }

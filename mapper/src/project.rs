@@ -89,6 +89,8 @@ pub(crate) struct PassConfig<'a> {
     /// Height bands for object and stair evidence.
     pub object_band: (f32, f32),
     pub stairs_band: (f32, f32),
+    /// Stair points within this many cells of the camera (squared) count for `near_stair_top`.
+    pub near_r2_cells: f32,
     pub min_conf: u8,
     /// `evidence_min_points - 1`: the count a cell has just before it starts to count.
     pub evidence_before: u8,
@@ -109,6 +111,8 @@ pub(crate) struct PassOutput<'a> {
     /// Grows over the stair cells that reached the threshold.
     pub stairs_box: &'a mut CellBox,
     pub bins: &'a mut BearingBins,
+    /// Highest `stair_height_code` of this pass within `near_r2_cells` of the camera (0: none).
+    pub near_stair_top: u8,
 }
 
 /// Per-row scratch of the vectorisable first phase, plus the column accumulators of the bins.
@@ -249,8 +253,13 @@ fn scatter_semantic(cfg: &PassConfig, crow: &[u8], row: &RowScratch, out: &mut P
         if p != CategoryLut::UNMAPPED {
             let i = row.idx[u] as usize;
             if p == stairs {
+                let code = row.height[u];
                 let h = &mut out.stair_height[i];
-                *h = (*h).max(row.height[u]);
+                *h = (*h).max(code);
+                // The distance only for a new maximum: a few pixels per frame.
+                if code > out.near_stair_top && near_camera(cfg, i) {
+                    out.near_stair_top = code;
+                }
             }
             let key = p as usize * nn + i;
             if key != prev {
@@ -261,6 +270,13 @@ fn scatter_semantic(cfg: &PassConfig, crow: &[u8], row: &RowScratch, out: &mut P
         }
     });
     add_semantic(cfg, out, prev, acc);
+}
+
+#[inline(always)]
+fn near_camera(cfg: &PassConfig, i: usize) -> bool {
+    let dr = (i / cfg.n) as f32 + 0.5 - cfg.cam_row;
+    let dc = (i % cfg.n) as f32 + 0.5 - cfg.cam_col;
+    dr * dr + dc * dc <= cfg.near_r2_cells
 }
 
 #[inline(always)]

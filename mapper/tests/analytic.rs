@@ -576,3 +576,59 @@ fn stair_height_is_negative_for_a_flight_going_down() {
     assert!(foot < -0.8, "foot {foot}");
     assert!(head > -0.5 && head <= 0.05, "head {head}");
 }
+
+/// Sixteen steps of 0.17 m rising along +x from x = 2 (top at 2.72 m, x = 6), then the landing
+/// of the floor above, 1.5 m deep, and its far wall.
+fn climb_scene() -> Scene {
+    let mut scene = Scene::default();
+    scene.floor(0.0);
+    for s in 0..16 {
+        let x = 2.0 + 0.25 * s as f32;
+        scene.push([x, -0.6, 0.0], [6.0, 0.6, 0.17 * (s + 1) as f32], STAIRS);
+    }
+    scene
+        .push([6.0, -3.0, 2.62], [9.0, 3.0, 2.72], category::FLOOR)
+        .push([7.5, -3.0, 2.72], [7.6, 3.0, 5.3], category::WALL);
+    scene
+}
+
+#[test]
+fn the_landing_at_the_top_of_a_flight_is_not_a_wall_seen_from_the_last_steps() {
+    let k = Intrinsics::default();
+    let scene = climb_scene();
+    let mut m = Mapper::new(MapParams::default()).unwrap();
+    let p0 = level();
+    m.update(&scene.render(&k, &p0).frame(), &p0).unwrap();
+    // Up the flight with a pause on each step (a lockstep agent turns on the spot there, so
+    // its ground holds still as if it had arrived), then stopped on the 14th step (ground
+    // 2.38 m, the landing 0.34 m above).
+    let mut last = p0;
+    for s in (0..14).flat_map(|s| [s; 4]) {
+        last = pose(
+            2.1 + 0.25 * s as f32,
+            0.0,
+            0.17 * (s + 1) as f32 + 0.88,
+            0.0,
+            0.0,
+        );
+        m.update(&scene.render(&k, &last).frame(), &last).unwrap();
+    }
+    assert_eq!(m.current_floor(), Some(1), "a new floor while climbing");
+    let obstacles = cells(&m, OBSTACLE, 1);
+    let (landing, wall) = (col_of(&m, 6.0), col_of(&m, 7.5));
+    let on_landing: Vec<_> = obstacles
+        .iter()
+        .filter(|&&(_, c)| (c as f32) >= landing && (c as f32) < wall - 1.0)
+        .collect();
+    assert!(
+        on_landing.is_empty(),
+        "the landing marked as obstacle from {last:?}: {} cells",
+        on_landing.len()
+    );
+    assert!(
+        obstacles
+            .iter()
+            .any(|&(_, c)| (c as f32 - wall).abs() <= 2.0),
+        "the landing's far wall is still an obstacle"
+    );
+}
