@@ -123,6 +123,32 @@ fn a_flight_seen_in_stripes_from_its_head_is_one_flight_going_down() {
 }
 
 #[test]
+fn the_foot_of_a_flight_up_beside_the_head_of_a_flight_down_in_stripes_stays_apart() {
+    // val 00040: both flights start at the east end of a stairwell, one wall (3 rows) apart; the
+    // flight down is seen in stripes. Its entrance must lie on its own axis, not between the
+    // two flights.
+    let mut m = Map::new();
+    m.explored();
+    let falls = falling_from(60);
+    for tread in 0..9 {
+        let c = 60 - 6 * tread - 2;
+        m.flight((20, 44), (c, c + 2), |_| falls(c + 2));
+    }
+    m.flight((20, 44), (60, 64), |_| 0.0);
+    m.flight((47, 71), (10, 64), |c| 0.6 * (64.0 - c as f32) * RES);
+    let agent = Point2::new(x_of(70), x_of(32));
+    let r = stair_region(&m.window(6), 2, agent, 0, Way::Only(Direction::Down)).expect("a flight");
+    assert_eq!(r.direction, Direction::Down);
+    for (end, p) in [("entrance", r.entrance), ("far end", r.far_end)] {
+        assert!(
+            (p.y - x_of(32)).abs() < 0.25,
+            "{end} {p:?} off the flight's axis (y {})",
+            x_of(32)
+        );
+    }
+}
+
+#[test]
 fn stairwell_flights_side_by_side_come_apart_and_the_unvisited_way_is_taken() {
     // On a middle floor: the flight up (rows 10..30) rises east from column 10; next to it the
     // flight down (rows 30..50) falls west from its head at column 60.

@@ -21,6 +21,11 @@ const SPLIT_M: f32 = 0.4;
 /// below: the map holds a stripe of one or two cells per tread, 0.28 m apart (val 00088: a
 /// flight beside the start, in stripes from step 11, never told apart as one).
 const GAP_CELLS: i32 = 6;
+/// Only cells this far below the floor bridge such gaps: treads seen from above are below it,
+/// while level stair cells are also where flights meet (val 00040: the foot of a flight up
+/// beside the head of the flight down joined it across the wall between them, and the robot
+/// walked down the flight aiming 1.4 m off its axis, into the wall).
+const BRIDGE_BELOW_M: f32 = 0.1;
 /// Fewer cells than this are not a flight.
 const MIN_CELLS: usize = 10;
 /// The two ends must differ by this much for the direction to be read off the heights.
@@ -168,6 +173,9 @@ pub(super) fn flights(w: &MapWindow, stairs: &[u8], heights: &[u8], min_points: 
         };
         let height = |i: usize| stair_height_m(heights[i]).unwrap_or(0.0);
         let joined = |i: usize, j: usize| (height(i) - height(j)).abs() <= JOIN_M;
+        let bridged = |i: usize, j: usize| {
+            joined(i, j) && height(i) <= -BRIDGE_BELOW_M && height(j) <= -BRIDGE_BELOW_M
+        };
         // Only a flight going down is seen in stripes (from above, treads hide treads); a flight
         // up shows its risers. Bridging gaps there joined a flight up with the top of the one
         // down beside it, and climbs ran at a far end off the flight (tuning: 7 climbs timed out).
@@ -175,21 +183,22 @@ pub(super) fn flights(w: &MapWindow, stairs: &[u8], heights: &[u8], min_points: 
             Direction::Up => 1,
             Direction::Down => GAP_CELLS,
         };
-        for cells in components(w.rows, w.cols, reach, member, joined) {
+        for cells in components(w.rows, w.cols, reach, member, joined, bridged) {
             out.extend(classify(w, heights, &cells).filter(|f| f.direction == direction));
         }
     }
     out
 }
 
-/// Components of the cells for which `member` holds, cells up to `reach` apart (1: 8-connected)
-/// joined where `joined` says so.
+/// Components of the cells for which `member` holds: neighbours (8-connected) joined where
+/// `joined` says so, cells up to `reach` apart where `bridged` does.
 fn components(
     rows: usize,
     cols: usize,
     reach: i32,
     member: impl Fn(usize) -> bool,
     joined: impl Fn(usize, usize) -> bool,
+    bridged: impl Fn(usize, usize) -> bool,
 ) -> Vec<Vec<usize>> {
     let mut seen = vec![false; rows * cols];
     let mut stack = Vec::new();
@@ -211,7 +220,8 @@ fn components(
                         continue;
                     }
                     let j = nr as usize * cols + nc as usize;
-                    if !seen[j] && member(j) && joined(i, j) {
+                    let near = dr.abs() <= 1 && dc.abs() <= 1;
+                    if !seen[j] && member(j) && (if near { joined(i, j) } else { bridged(i, j) }) {
                         seen[j] = true;
                         stack.push(j);
                     }
