@@ -70,6 +70,8 @@ pub struct NavParams {
 
 /// Collision marks this close to the agent are dropped when they make the goal unreachable.
 const FORGET_MARKS_RADIUS_M: f32 = 0.6;
+/// A blocked entrance keeps this far from the agent: a forward step and a cell.
+const BLOCK_CLEARANCE_M: f32 = 0.3;
 
 /// Collision marks of one floor: a world-fixed grid with its own origin.
 struct Marks {
@@ -212,7 +214,15 @@ impl Navigator {
             }
         }
         if let Some((bx, by, br)) = goal.block {
-            disc(&mut self.window_marks, map, bx, by, br);
+            // Never over the agent: it enters a flight wherever the estimate of its entrance
+            // was off, and a disc round it boxes it in (val 00110: on the stairs 0.48 m from
+            // the point, turning on the spot until the climb timed out).
+            let (cx, cy) = map.to_cells(bx, by);
+            let away_m = (agent.x - cx).hypot(agent.y - cy) * map.resolution_m;
+            let r = br.min(away_m - BLOCK_CLEARANCE_M);
+            if r > 0.0 {
+                disc(&mut self.window_marks, map, bx, by, r);
+            }
         }
         if build_traversible(
             &mut self.inflater,

@@ -198,3 +198,39 @@ fn a_robot_on_avoided_stairs_walks_off_them() {
     assert!(reached, "x = {x}");
     assert!(x > 80.0 * 0.05, "off the stairs: x = {x}");
 }
+
+/// The stair entrance behind the agent is blocked with a disc of 0.6 m; the agent entered the
+/// flight 0.48 m from the disc's centre, so the disc would cover it (val 00110, the same offsets).
+#[test]
+fn a_blocked_entrance_that_would_cover_the_agent_keeps_clear_of_it() {
+    let obstacle = vec![0u8; N * N];
+    let map = common::open_map(&obstacle, N, N);
+    let mut goal = common::goal_at(0.8, 2.5, 0.15);
+    goal.block = Some((3.36, 2.18, 0.6));
+    let mut nav = Navigator::new(NavParams::default());
+    let (mut x, mut y, mut yaw) = (3.0f32, 2.5f32, std::f32::consts::PI);
+    for step in 0..30 {
+        let out = nav.plan_discrete(&map, &goal, x, y, yaw);
+        if step == 0 {
+            // Still blocked where the agent is not: at the entrance.
+            assert_eq!(
+                nav.traversible()[43 * N + 67],
+                0,
+                "the entrance is not blocked"
+            );
+        }
+        match out.action {
+            Action::MoveForward => {
+                x += 0.25 * yaw.cos();
+                y += 0.25 * yaw.sin();
+            }
+            Action::TurnLeft => yaw += std::f32::consts::FRAC_PI_6,
+            Action::TurnRight => yaw -= std::f32::consts::FRAC_PI_6,
+            _ => {}
+        }
+        if out.decision.reached {
+            break;
+        }
+    }
+    assert!(x < 1.3, "the agent stayed at ({x}, {y})");
+}
