@@ -99,7 +99,7 @@ pub struct DiscreteParams {
     /// and each swing past the dead band costs a turn. 0 = steer at the short-term goal.
     pub aim_cells: usize,
     /// The aim is used only beyond the short-term goal and within this angle of it (seen from
-    /// the agent); at PI or more, always.
+    /// the agent); at PI or more (the default), always.
     pub aim_within_rad: f32,
     /// STOP at a target goal from up to this far (cells) when no cell on the ring is nearer
     /// to it: the agent stands as close as the inflated map lets it, and walking on would
@@ -123,7 +123,7 @@ impl Default for DiscreteParams {
             clearance_band_cells: 4,
             clearance_weight: 1.0,
             aim_cells: 20,
-            aim_within_rad: PI / 4.0,
+            aim_within_rad: PI,
             stall_stop_cells: 10.0,
             approach_stop_cells: 16.0,
         }

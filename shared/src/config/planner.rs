@@ -31,8 +31,10 @@ pub struct PlannerConfig {
     /// 0 = steer at the short-term goal.
     pub aim_m: f32,
     /// ... used only when it lies beyond the short-term goal and within this angle of it; 180
-    /// = always. A way bending back past the agent puts the aim beside it, where its bearing
-    /// can fall between two whole turns.
+    /// = always (the default: a 45 degree guard cost same-floor episodes, 0.912 against 0.963
+    /// on 160 tuning episodes, `out/sweep14`). A way bending back past the agent puts the aim
+    /// beside it, where its bearing can fall between two whole turns; forgetting collision
+    /// marks when boxed in keeps such an agent moving on its own.
     pub aim_within_deg: f32,
     /// Lockstep: STOP at an object goal from up to this far when no step brings the agent
     /// nearer (it stands as close as the inflated map lets it).
@@ -59,7 +61,7 @@ impl Default for PlannerConfig {
             clearance_cost_band_m: 0.2,
             clearance_cost_weight: 1.0,
             aim_m: 1.0,
-            aim_within_deg: 45.0,
+            aim_within_deg: 180.0,
             stall_stop_m: 0.5,
             approach_stop_m: 0.8,
             max_vx: 0.6,
