@@ -3,9 +3,10 @@
 //! Exploring -> GoingToStairs -> Climbing | Descending -> ArrivedNewFloor -> Exploring.
 //! On entering the flight it asks the mapper to dilate the entrance behind the robot and mark it
 //! as obstacle (so the new floor's frontier search does not send it straight back) and heads for
-//! the far end. If reaching the flight takes longer than `timeout_steps`, or the flight itself
-//! longer than `climb_timeout_steps` once on it, it gives up, goes back to exploring and switches
-//! the stair policy off for `cooldown_steps`. (MFNP counts one budget for both; the head of a
+//! the far end. If reaching the flight takes longer than `timeout_steps` (longer while the
+//! robot still gets nearer the entrance, see `progress_steps`), or the flight itself longer than
+//! `climb_timeout_steps` once on it, it gives up, goes back to exploring and switches the stair
+//! policy off for `cooldown_steps`. (MFNP counts one budget for both; the head of a
 //! flight down is often on the far side of its well, and a long way round then used the budget
 //! up with the robot on the stairs.)
 //! Pure: the step index comes in with every update; every transition is an [`InterFloorEvent`].
@@ -33,8 +34,13 @@ pub struct StairRegion {
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct InterFloorConfig {
-    /// Give up a floor change not on the flight after this many steps (MFNP: 200).
+    /// Give up a floor change not on the flight after this many steps (MFNP: 200) ...
     pub timeout_steps: u32,
+    /// ... unless the robot came [`PROGRESS_M`] nearer the entrance within the last this many
+    /// steps (0: a fixed budget); at twice `timeout_steps` it gives up all the same. A fixed
+    /// budget ended walks round a stairwell to the head of its flight a few cells short (val
+    /// 00092).
+    pub progress_steps: u32,
     /// ... or this many steps after stepping onto it.
     pub climb_timeout_steps: u32,
     /// Stair policy disabled for this many steps after a timeout.
@@ -50,6 +56,7 @@ impl Default for InterFloorConfig {
     fn default() -> Self {
         Self {
             timeout_steps: 200,
+            progress_steps: 50,
             climb_timeout_steps: 100,
             cooldown_steps: 100,
             settle_steps: 50,
@@ -129,6 +136,9 @@ pub struct InterFloorEvent {
     pub kind: EventKind,
 }
 
+/// Getting this much nearer the entrance counts as progress (see `progress_steps`).
+pub const PROGRESS_M: f32 = 0.3;
+
 /// Per-step observation.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FloorObservation {
@@ -136,6 +146,16 @@ pub struct FloorObservation {
     /// Floor index from the mapper / height estimate.
     pub floor: i32,
     pub on_stairs: bool,
+    /// Where the robot is (world, this floor); progress towards the entrance is read off it.
+    pub agent: Point2,
+}
+
+/// The nearest the robot has come to the entrance on the walk under way, and when it last got
+/// [`PROGRESS_M`] nearer.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Approach {
+    nearest_m: f32,
+    since: u32,
 }
 
 #[derive(Debug, Clone)]
@@ -147,6 +167,7 @@ pub struct InterFloor {
     events: Vec<InterFloorEvent>,
     /// The entrance of the floor change under way as first chosen.
     chosen_entrance: Option<Point2>,
+    approach: Option<Approach>,
 }
 
 impl InterFloor {
@@ -158,6 +179,7 @@ impl InterFloor {
             disabled_until: 0,
             events: Vec::new(),
             chosen_entrance: None,
+            approach: None,
         }
     }
 
@@ -219,6 +241,7 @@ impl InterFloor {
             region,
         };
         self.chosen_entrance = Some(region.entrance);
+        self.approach = None;
         self.emit(
             step,
             EventKind::Started {
@@ -256,7 +279,13 @@ impl InterFloor {
                 from_floor,
                 region,
             } => {
-                if self.timed_out(step, since, self.cfg.timeout_steps) {
+                let progressing = self.progressing(step, since, obs.agent.dist(region.entrance));
+                let budget = if progressing {
+                    self.cfg.timeout_steps.saturating_mul(2)
+                } else {
+                    self.cfg.timeout_steps
+                };
+                if self.timed_out(step, since, budget) {
                     return FloorGoal::Explore;
                 }
                 if obs.on_stairs {
@@ -320,6 +349,25 @@ impl InterFloor {
                 FloorGoal::StairFarEnd(region.far_end)
             }
         }
+    }
+
+    /// Whether the walk to the entrance, started at `start`, got [`PROGRESS_M`] nearer within
+    /// the last `progress_steps` steps (a NaN distance is no progress).
+    fn progressing(&mut self, step: u32, start: u32, dist_m: f32) -> bool {
+        if self.cfg.progress_steps == 0 || !dist_m.is_finite() {
+            return false;
+        }
+        let a = self.approach.get_or_insert(Approach {
+            nearest_m: dist_m,
+            since: start,
+        });
+        if dist_m <= a.nearest_m - PROGRESS_M {
+            *a = Approach {
+                nearest_m: dist_m,
+                since: step,
+            };
+        }
+        step.saturating_sub(a.since) < self.cfg.progress_steps
     }
 
     fn timed_out(&mut self, step: u32, since: u32, budget: u32) -> bool {

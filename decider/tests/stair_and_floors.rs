@@ -210,10 +210,15 @@ fn region(direction: Direction) -> StairRegion {
 }
 
 fn obs(step: u32, floor: i32, on_stairs: bool) -> FloorObservation {
+    at(step, floor, on_stairs, Point2::new(0.0, 0.0))
+}
+
+fn at(step: u32, floor: i32, on_stairs: bool, agent: Point2) -> FloorObservation {
     FloorObservation {
         step,
         floor,
         on_stairs,
+        agent,
     }
 }
 
@@ -344,6 +349,39 @@ fn timeout_while_going_to_stairs_and_unplanned_change() {
     let mut r = region(Direction::Up);
     r.far_end.x = f32::NAN;
     assert!(!m.request_floor_change(0, 0, r));
+}
+
+#[test]
+fn a_walk_still_getting_nearer_the_flight_is_not_cut_off_at_the_budget() {
+    // The entrance is at x = 4; the robot starts 40 m away (a long way round a stairwell).
+    let walk = |speed_m: f32, steps: u32| {
+        let mut m = InterFloor::new(InterFloorConfig::default());
+        assert!(m.request_floor_change(0, 0, region(Direction::Up)));
+        for step in 1..=steps {
+            let x = 44.0 - speed_m * step as f32;
+            if m.update(at(step, 0, false, Point2::new(x, 0.0))) == FloorGoal::Explore {
+                return Some(step);
+            }
+        }
+        None
+    };
+    // Getting nearer: past the 200 steps, up to twice them.
+    assert_eq!(walk(0.05, 300), None);
+    assert_eq!(walk(0.05, 500), Some(400));
+    // Standing still, or crawling (0.3 m in 100 steps): the 200 steps.
+    assert_eq!(walk(0.0, 300), Some(200));
+    assert_eq!(walk(0.003, 300), Some(200));
+    // With progress_steps = 0 the budget is fixed.
+    let mut m = InterFloor::new(InterFloorConfig {
+        progress_steps: 0,
+        ..Default::default()
+    });
+    assert!(m.request_floor_change(0, 0, region(Direction::Up)));
+    let stopped = (1..=300).find(|&step| {
+        let x = 44.0 - 0.05 * step as f32;
+        m.update(at(step, 0, false, Point2::new(x, 0.0))) == FloorGoal::Explore
+    });
+    assert_eq!(stopped, Some(200));
 }
 
 #[test]

@@ -260,6 +260,7 @@ impl Policy {
             step,
             floor: inp.floor,
             on_stairs: inp.on_stairs,
+            agent: inp.agent,
         });
         self.drain_floor_events(&mut events);
         if inp.floor_z.is_finite() && !self.visited_z.iter().any(|z| (z - inp.floor_z).abs() < 1.0)

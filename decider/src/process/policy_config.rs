@@ -84,6 +84,7 @@ impl PolicyConfig {
             stair,
             inter: InterFloorConfig {
                 timeout_steps: s.timeout_steps,
+                progress_steps: s.progress_steps,
                 climb_timeout_steps: s.climb_timeout_steps,
                 cooldown_steps: s.cooldown_steps,
                 ..InterFloorConfig::default()

@@ -93,6 +93,9 @@ pub struct StairPolicyConfig {
     pub growth_window: u32,
     /// Give up a floor change after this many steps and cool down ...
     pub timeout_steps: u32,
+    /// ... unless the walk to the flight came 0.3 m nearer its entrance in the last this many
+    /// steps (0 = a fixed budget); never past twice `timeout_steps`.
+    pub progress_steps: u32,
     /// ... or after this many steps on the flight (counted from stepping onto it).
     pub climb_timeout_steps: u32,
     pub cooldown_steps: u32,
@@ -113,6 +116,7 @@ impl Default for StairPolicyConfig {
             sure_margin_end: 100,
             growth_window: 10,
             timeout_steps: 200,
+            progress_steps: 50,
             climb_timeout_steps: 100,
             cooldown_steps: 50,
         }
