@@ -35,6 +35,18 @@ impl Map {
         }
     }
 
+    /// A flight falling west from its head at column 60 over rows 20..44 as it is mapped from
+    /// near the head: level cells at the head, then one stripe of two cells per 0.28 m tread
+    /// (the nosing of each tread hides the back of the tread below), each at one height.
+    fn stripes_down_from_head(&mut self) {
+        let falls = falling_from(60);
+        for tread in 0..9 {
+            let c = 60 - 6 * tread - 2;
+            self.flight((20, 44), (c, c + 2), |_| falls(c + 2));
+        }
+        self.flight((20, 44), (60, 64), |_| 0.0);
+    }
+
     /// Explored free floor everywhere (what the fallback without heights looks at).
     fn explored(&mut self) {
         self.cells[N * N..2 * N * N].fill(255);
@@ -103,17 +115,10 @@ fn flight_seen_from_above_is_entered_at_its_head_and_goes_down() {
 
 #[test]
 fn a_flight_seen_in_stripes_from_its_head_is_one_flight_going_down() {
-    // Looking down a flight from near its head, the nosing of each tread hides the back of the
-    // tread below: the map holds one stripe of two cells per 0.28 m tread, each at one height
-    // (val 00088).
+    // val 00088: a flight beside the start, seen from near its head.
     let mut m = Map::new();
     m.explored();
-    let falls = falling_from(60);
-    for tread in 0..9 {
-        let c = 60 - 6 * tread - 2;
-        m.flight((20, 44), (c, c + 2), |_| falls(c + 2));
-    }
-    m.flight((20, 44), (60, 64), |_| 0.0);
+    m.stripes_down_from_head();
     // The flight up beside it is told apart, so no guess stands in for the one down.
     m.flight((50, 70), (10, 40), rising_from(10));
     let agent = Point2::new(x_of(70), x_of(32));
@@ -129,12 +134,7 @@ fn the_foot_of_a_flight_up_beside_the_head_of_a_flight_down_in_stripes_stays_apa
     // two flights.
     let mut m = Map::new();
     m.explored();
-    let falls = falling_from(60);
-    for tread in 0..9 {
-        let c = 60 - 6 * tread - 2;
-        m.flight((20, 44), (c, c + 2), |_| falls(c + 2));
-    }
-    m.flight((20, 44), (60, 64), |_| 0.0);
+    m.stripes_down_from_head();
     m.flight((47, 71), (10, 64), |c| 0.6 * (64.0 - c as f32) * RES);
     let agent = Point2::new(x_of(70), x_of(32));
     let r = stair_region(&m.window(6), 2, agent, 0, Way::Only(Direction::Down)).expect("a flight");
