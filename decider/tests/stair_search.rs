@@ -1,7 +1,8 @@
 //! The stair search: when the stair decision wants another floor but no flight is mapped, the
 //! policy ranks frontiers for stairs. A synthetic floor: explored free floor with an unexplored
 //! strip west (near the agent, a sink beside it) and one east (farther, a few stair cells seen
-//! beside it at one height: the edge of a flight, too little to be told apart as one).
+//! beside it at one height: the edge of a flight, too little to be told apart as one). A
+//! variant has the stair cells in the middle of the floor, away from both frontiers.
 
 use mfnp_decider::process::map_features::MapWindow;
 use mfnp_decider::process::policy::{GoalOut, Policy, PolicyConfig, StepInput, StepOutput};
@@ -25,6 +26,11 @@ struct Floor {
 
 /// Channels: obstacle, explored, two unused, sink, stairs, stair height.
 fn floor() -> Floor {
+    floor_with_stairs(55..65, 124..129)
+}
+
+/// [`floor`] with the stair cells (2 m above the floor) at the given rows and columns.
+fn floor_with_stairs(rows: std::ops::Range<usize>, cols: std::ops::Range<usize>) -> Floor {
     let n = ROWS * COLS;
     let ids = vec![0, 0, 0, 0, SINK, category::STAIRS, CH_TAG_STAIR_HEIGHT];
     let mut cells = vec![0u8; ids.len() * n];
@@ -37,7 +43,9 @@ fn floor() -> Floor {
         for c in 35..40 {
             cells[4 * n + r * COLS + c] = 9;
         }
-        for c in 124..129 {
+    }
+    for r in rows {
+        for c in cols.clone() {
             cells[5 * n + r * COLS + c] = 9;
             cells[6 * n + r * COLS + c] = stair_height_code(2.0);
         }
@@ -51,6 +59,19 @@ fn step_on(policy: &mut Policy, f: &Floor, step: u32, yaw: f32) -> GoalOut {
 }
 
 fn step_for(policy: &mut Policy, f: &Floor, step: u32, yaw: f32, target: u8) -> StepOutput {
+    step_at(policy, f, step, yaw, target, CENTRE)
+}
+
+const CENTRE: Point2 = Point2::new(60.5 * RES, 60.5 * RES);
+
+fn step_at(
+    policy: &mut Policy,
+    f: &Floor,
+    step: u32,
+    yaw: f32,
+    target: u8,
+    agent: Point2,
+) -> StepOutput {
     let summary = MapSummary {
         explored_growth: 0.0,
         ..MapSummary::default()
@@ -72,21 +93,27 @@ fn step_for(policy: &mut Policy, f: &Floor, step: u32, yaw: f32, target: u8) -> 
         summary: &summary,
         floor: 0,
         floor_z: 0.0,
-        agent: Point2::new(60.5 * RES, 60.5 * RES),
+        agent,
         agent_yaw: yaw,
         on_stairs: false,
     })
 }
 
-/// Runs the policy to a step well inside the decision window and returns the exploration goal.
-fn explore_goal(seek_stairs: bool) -> Point2 {
+/// A policy that wants to leave from the start (threshold 0) and explores at once.
+fn leaving_policy(seek_stairs: bool, stair_leads: bool) -> Policy {
     let mut cfg = Config::default();
     cfg.decider.seek_stairs = seek_stairs;
+    cfg.decider.stair_leads = stair_leads;
     // The test is about the frontier ranking, not the turn on the spot at the start.
     cfg.decider.look_around_deg = 0.0;
     // Any N fires once the window is open: the test is about what happens without stairs.
     cfg.decider.stair.threshold = 0.0;
-    let mut policy = Policy::new(PolicyConfig::from_config(&cfg, false));
+    Policy::new(PolicyConfig::from_config(&cfg, false))
+}
+
+/// Runs the policy to a step well inside the decision window and returns the exploration goal.
+fn explore_goal(seek_stairs: bool) -> Point2 {
+    let mut policy = leaving_policy(seek_stairs, true);
     let f = floor();
     let mut goal = None;
     for step in 290..300 {
@@ -129,6 +156,35 @@ fn leaving_wanted_without_a_flight_sends_the_agent_towards_stair_evidence() {
         (on.x - east_edge).abs() < 0.5,
         "ranked for stairs, the frontier by the stair cells wins: {on:?}"
     );
+}
+
+#[test]
+fn stair_cells_away_from_any_frontier_are_walked_to_then_left_for_the_frontiers() {
+    // 2 m up, 2.25 m from either frontier: no candidate's surroundings hold them.
+    let f = floor_with_stairs(100..104, 75..85);
+    let lead = Point2::new(75.5 * RES, 100.5 * RES);
+    let at_frontier = |p: Point2| (p.x - 30.0 * RES).abs() < 0.5 || (p.x - 130.0 * RES).abs() < 0.5;
+    let mut off = leaving_policy(true, false);
+    let mut on = leaving_policy(true, true);
+    for step in 290..295 {
+        let g = step_at(&mut off, &f, step, 0.0, BED, CENTRE).goal;
+        assert!(at_frontier(g.point), "leads off: a frontier: {g:?}");
+        let g = step_at(&mut on, &f, step, 0.0, BED, CENTRE).goal;
+        assert_eq!(g.kind, GOAL_EXPLORE);
+        assert!(
+            g.point.dist(lead) < 0.1,
+            "leads on: the stair cells nearest the agent: {g:?}"
+        );
+    }
+    // Within a metre of them (still no flight told apart): spent, back to the frontiers.
+    let near = Point2::new(lead.x, lead.y - 0.7);
+    for step in 295..330 {
+        let g = step_at(&mut on, &f, step, 0.0, BED, near).goal;
+        assert!(
+            at_frontier(g.point),
+            "step {step}: the lead is not taken again: {g:?}"
+        );
+    }
 }
 
 #[test]

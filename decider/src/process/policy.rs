@@ -13,6 +13,7 @@ use mfnp_shared::msg::{
 use super::map_features::{mapped_flights, region_among, surroundings, target_cells, MapWindow};
 pub use super::policy_config::PolicyConfig;
 use super::policy_config::ENTRANCE_RADIUS_M;
+use super::stair_lead::StairLeads;
 use super::way;
 use crate::candidates::{Candidate, CandidateSelector, LlmPick, Selection};
 use crate::inter_floor::{Direction, FloorGoal, FloorObservation, FloorState, InterFloor};
@@ -90,6 +91,8 @@ pub struct Policy {
     /// The stair decision wants another floor and no flight is mapped here: frontiers are ranked
     /// for finding stairs, not the target.
     seek_stairs: bool,
+    /// Stair cells seen but not a flight, walked to while seeking stairs.
+    leads: StairLeads,
     scratch: FrontierScratch,
     episode: u32,
     explore_goal: Option<Point2>,
@@ -152,6 +155,7 @@ impl Policy {
             selector: CandidateSelector::new(cfg.selector.clone()),
             spent: SpentGoals::new(cfg.spent),
             seek_stairs: false,
+            leads: StairLeads::default(),
             scratch: FrontierScratch::default(),
             cfg,
             episode: u32::MAX,
@@ -451,13 +455,36 @@ impl Policy {
         // 5. Exploration: frontier candidates, > 90 % explored excluded, LLM or prior ranking.
         let due = self.explore_goal.is_none_or(|g| g.dist(inp.agent) < 0.6)
             || step.saturating_sub(self.goal_step) >= self.cfg.replan_every
-            || (self.seek_stairs && !seeking);
+            || (self.seek_stairs && !seeking)
+            || self.leads.reached(inp.floor, inp.agent);
         if due {
+            if let Some(lead) = self.leads.review(inp.floor, inp.agent) {
+                tracing::debug!(step, floor = inp.floor, ?lead, "stair lead spent");
+            }
             if self.spent.review(inp.floor, inp.agent) {
                 tracing::debug!(step, floor = inp.floor, goal = ?self.explore_goal, "exploration goal spent");
             }
-            self.explore_goal = self.pick_frontier(inp, &mut llm_candidates);
-            self.spent.hold(inp.floor, self.explore_goal, inp.agent);
+            let lead = if self.seek_stairs && self.cfg.stair_leads {
+                self.leads.pick(
+                    &inp.map,
+                    found.as_deref().unwrap_or(&[]),
+                    inp.map.channel_of(category::STAIRS),
+                    self.cfg.min_points,
+                    inp.floor,
+                    inp.agent,
+                )
+            } else {
+                None
+            };
+            if let Some(p) = lead {
+                tracing::debug!(step, floor = inp.floor, lead = ?p, "walking to stairs seen");
+                self.explore_goal = lead;
+                // The lead is judged by its own rules, not as a frontier.
+                self.spent.hold(inp.floor, None, inp.agent);
+            } else {
+                self.explore_goal = self.pick_frontier(inp, &mut llm_candidates);
+                self.spent.hold(inp.floor, self.explore_goal, inp.agent);
+            }
             self.goal_step = step;
         }
         let goal = match self.explore_goal {

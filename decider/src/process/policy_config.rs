@@ -23,6 +23,8 @@ pub struct PolicyConfig {
     pub spent: Option<SpentConfig>,
     /// Rank frontiers for stairs while leaving is wanted and no flight is mapped.
     pub seek_stairs: bool,
+    /// While seeking stairs, walk to stair cells seen that are not a flight (`stair_lead.rs`).
+    pub stair_leads: bool,
     pub target: TargetConfig,
     pub frontier: FrontierParams,
     pub replan_every: u32,
@@ -92,6 +94,7 @@ impl PolicyConfig {
             selector: SelectorConfig::default(),
             spent: d.spent_goals.then(SpentConfig::default),
             seek_stairs: d.seek_stairs,
+            stair_leads: d.stair_leads,
             target,
             frontier: FrontierParams {
                 alpha: d.alpha,

@@ -36,6 +36,9 @@ pub struct DeciderConfig {
     /// When the stair decision would fire but no flight is mapped on this floor, rank frontiers
     /// for finding stairs (near stair evidence first, rooms last) instead of for the target.
     pub seek_stairs: bool,
+    /// While seeking stairs, walk to the nearest stair cells seen that are not told apart as a
+    /// flight (the top of a flight glimpsed through a door) and look, before ranking frontiers.
+    pub stair_leads: bool,
     /// Weight of the segmentation in C = beta * P_seg + (1 - beta) * P_vlm.
     pub beta: f32,
     /// Accept a detection when C reaches this.
@@ -59,6 +62,7 @@ impl Default for DeciderConfig {
             replan_every: 10,
             spent_goals: true,
             seek_stairs: true,
+            stair_leads: true,
             beta: 0.5,
             confirm_threshold: 0.6,
             min_target_cells: 4,

@@ -1,0 +1,223 @@
+//! Stair cells seen but not told apart as a flight, walked to while the stair decision wants
+//! another floor and no flight is mapped here.
+//!
+//! The top of a flight glimpsed through a door, or the edge of one seen past a wall, is a line of
+//! stair cells all well above the floor with no level end: no flight, so the decision's gate
+//! stays shut, and ranking frontiers for stairs only favours a frontier whose surroundings happen
+//! to hold those cells, one re-plan window at a time (tuning 00006: 23 such cells 1.8-2.35 m up,
+//! seen from the stair room's door at step 60; the goal switched every 10 steps among frontiers
+//! and the robot never went in). The robot walks to the nearest such evidence instead and looks;
+//! a lead it reached, or could not get nearer, is not taken again (the frontiers ranked for
+//! stairs take over).
+
+use super::flights::Flight;
+use super::map_features::MapWindow;
+use crate::Point2;
+
+/// A lead needs this many stair cells within [`CLUSTER_M`] of it (a few stray cells of a noisy
+/// segmentation are no lead).
+const MIN_CELLS: usize = 8;
+const CLUSTER_M: f32 = 1.0;
+/// Stair cells this near a flight already told apart (the one just taken, one going the wrong
+/// way) belong to it.
+const FLIGHT_MARGIN_M: f32 = 1.0;
+/// A lead is reached this near (from there the camera sees what there is to see of it).
+const REACHED_M: f32 = 1.0;
+/// Less movement than this over a re-plan window spends the lead (it cannot be got nearer).
+const MIN_MOVE_M: f32 = 0.15;
+/// Stair cells this near a spent lead are not taken again (a lead is one cell of a line or
+/// patch up to a couple of metres long).
+const SPENT_RADIUS_M: f32 = 2.0;
+/// Sorted by distance, this many nearest cells are tried as the lead.
+const TRIED: usize = 64;
+
+#[derive(Debug, Clone, Default)]
+pub(super) struct StairLeads {
+    /// (floor, lead).
+    spent: Vec<(i32, Point2)>,
+    /// The lead in force: floor, lead, the agent where it was picked.
+    held: Option<(i32, Point2, Point2)>,
+}
+
+impl StairLeads {
+    /// True when the lead in force is reached (a re-pick is due at once).
+    pub fn reached(&self, floor: i32, agent: Point2) -> bool {
+        self.held
+            .is_some_and(|(f, p, _)| f == floor && p.dist(agent) < REACHED_M)
+    }
+
+    /// Before a re-pick: spend the lead in force if it was reached or the agent did not move.
+    /// Returns the lead spent.
+    pub fn review(&mut self, floor: i32, agent: Point2) -> Option<Point2> {
+        let (f, lead, at_pick) = self.held.take()?;
+        if f != floor || !agent.is_finite() {
+            return None;
+        }
+        let spend = lead.dist(agent) < REACHED_M || agent.dist(at_pick) < MIN_MOVE_M;
+        if spend {
+            self.spent.push((floor, lead));
+        }
+        spend.then_some(lead)
+    }
+
+    /// The nearest stair evidence not part of a flight in `found` and not near a spent lead,
+    /// with at least [`MIN_CELLS`] stair cells around it; it becomes the lead in force.
+    pub fn pick(
+        &mut self,
+        w: &MapWindow,
+        found: &[Flight],
+        stairs_channel: Option<usize>,
+        min_points: u8,
+        floor: i32,
+        agent: Point2,
+    ) -> Option<Point2> {
+        self.held = None;
+        let plane = w.plane(stairs_channel?);
+        if !agent.is_finite() || plane.len() != w.rows * w.cols {
+            return None;
+        }
+        let free: Vec<Point2> = plane
+            .iter()
+            .enumerate()
+            .filter(|&(_, &v)| v >= min_points)
+            .map(|(i, _)| w.world(i / w.cols, i % w.cols))
+            .filter(|p| {
+                !found.iter().any(|f| near_flight(f, *p))
+                    && !self
+                        .spent
+                        .iter()
+                        .any(|&(fl, s)| fl == floor && s.dist(*p) < SPENT_RADIUS_M)
+            })
+            .collect();
+        if free.len() < MIN_CELLS {
+            return None;
+        }
+        let mut order: Vec<(f32, Point2)> = free.iter().map(|p| (p.dist(agent), *p)).collect();
+        order.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let lead = order
+            .iter()
+            .take(TRIED)
+            .map(|o| o.1)
+            .find(|p| free.iter().filter(|q| q.dist(*p) < CLUSTER_M).count() >= MIN_CELLS)?;
+        self.held = Some((floor, lead, agent));
+        Some(lead)
+    }
+}
+
+/// True when `p` lies within [`FLIGHT_MARGIN_M`] of the flight's axis segment.
+fn near_flight(f: &Flight, p: Point2) -> bool {
+    let a = &f.axis;
+    let t = ((p.x - a.centroid.x) * a.ux + (p.y - a.centroid.y) * a.uy).clamp(a.tmin, a.tmax);
+    a.at(t).dist(p) < FLIGHT_MARGIN_M
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::inter_floor::Direction;
+    use crate::process::flights::Axis;
+
+    const N: usize = 100;
+    const RES: f32 = 0.05;
+
+    /// A 5 m square map with one stair channel (channel 4) holding the given cells.
+    fn map(stairs: &[(usize, usize)]) -> (Vec<u8>, Vec<u8>) {
+        let ids = vec![0, 0, 0, 0, mfnp_shared::category::STAIRS];
+        let mut cells = vec![0u8; ids.len() * N * N];
+        for &(r, c) in stairs {
+            cells[4 * N * N + r * N + c] = 5;
+        }
+        (cells, ids)
+    }
+
+    fn window<'a>(cells: &'a [u8], ids: &'a [u8]) -> MapWindow<'a> {
+        MapWindow {
+            cells,
+            rows: N,
+            cols: N,
+            channel_ids: ids,
+            channels: ids.len(),
+            origin_x: 0.0,
+            origin_y: 0.0,
+            resolution_m: RES,
+        }
+    }
+
+    /// A 2 x 10 cell patch with its top-left corner at (r, c).
+    fn patch(r: usize, c: usize) -> Vec<(usize, usize)> {
+        (r..r + 2)
+            .flat_map(|rr| (c..c + 10).map(move |cc| (rr, cc)))
+            .collect()
+    }
+
+    const AGENT: Point2 = Point2::new(0.5, 0.5);
+
+    #[test]
+    fn the_nearest_patch_of_stair_cells_is_the_lead_and_a_few_stray_cells_are_not() {
+        let mut cells = patch(80, 80);
+        cells.extend([(20, 20), (20, 22), (22, 20)]);
+        let (c, ids) = map(&cells);
+        let w = window(&c, &ids);
+        let mut leads = StairLeads::default();
+        let lead = leads.pick(&w, &[], Some(4), 1, 0, AGENT).expect("a lead");
+        assert!(
+            (lead.x - 80.5 * RES).abs() < 0.01 && (lead.y - 80.5 * RES).abs() < 0.01,
+            "the patch's corner nearest the agent, not the stray cells: {lead:?}"
+        );
+        let (c, ids) = map(&[(20, 20), (20, 22), (22, 20)]);
+        assert_eq!(
+            StairLeads::default().pick(&window(&c, &ids), &[], Some(4), 1, 0, AGENT),
+            None
+        );
+    }
+
+    #[test]
+    fn stair_cells_of_a_flight_told_apart_are_no_lead() {
+        let (c, ids) = map(&patch(80, 80));
+        let w = window(&c, &ids);
+        let flight = Flight {
+            axis: Axis {
+                centroid: Point2::new(4.25, 4.05),
+                ux: 1.0,
+                uy: 0.0,
+                tmin: -0.25,
+                tmax: 0.25,
+            },
+            entry_sign: 1.0,
+            direction: Direction::Down,
+        };
+        let mut leads = StairLeads::default();
+        assert_eq!(leads.pick(&w, &[flight], Some(4), 1, 0, AGENT), None);
+    }
+
+    #[test]
+    fn a_lead_reached_is_spent_on_its_floor_only() {
+        let (c, ids) = map(&patch(80, 80));
+        let w = window(&c, &ids);
+        let mut leads = StairLeads::default();
+        let lead = leads.pick(&w, &[], Some(4), 1, 0, AGENT).unwrap();
+        // On the way: not reached, moving, kept.
+        let halfway = Point2::new(2.0, 2.0);
+        assert!(!leads.reached(0, halfway));
+        assert_eq!(leads.review(0, halfway), None);
+        assert_eq!(leads.pick(&w, &[], Some(4), 1, 0, halfway), Some(lead));
+        // Near it: reached, spent, not taken again on this floor (the whole patch is near it).
+        let near = Point2::new(lead.x - 0.5, lead.y - 0.5);
+        assert!(leads.reached(0, near));
+        assert_eq!(leads.review(0, near), Some(lead));
+        assert_eq!(leads.pick(&w, &[], Some(4), 1, 0, near), None);
+        // Another floor's map with stairs at the same place: a lead there.
+        assert!(leads.pick(&w, &[], Some(4), 1, 1, near).is_some());
+    }
+
+    #[test]
+    fn a_lead_the_agent_cannot_get_nearer_is_spent() {
+        let (c, ids) = map(&patch(80, 80));
+        let w = window(&c, &ids);
+        let mut leads = StairLeads::default();
+        leads.pick(&w, &[], Some(4), 1, 0, AGENT).unwrap();
+        let stuck = Point2::new(AGENT.x + 0.05, AGENT.y);
+        assert!(leads.review(0, stuck).is_some());
+        assert_eq!(leads.pick(&w, &[], Some(4), 1, 0, stuck), None);
+    }
+}
