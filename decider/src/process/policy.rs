@@ -468,7 +468,6 @@ impl Policy {
                 self.leads.pick(
                     &inp.map,
                     found.as_deref().unwrap_or(&[]),
-                    inp.map.channel_of(category::STAIRS),
                     self.cfg.min_points,
                     inp.floor,
                     inp.agent,
@@ -478,7 +477,7 @@ impl Policy {
             };
             if let Some(p) = lead {
                 tracing::debug!(step, floor = inp.floor, lead = ?p, "walking to stairs seen");
-                self.explore_goal = lead;
+                self.explore_goal = Some(p);
                 // The lead is judged by its own rules, not as a frontier.
                 self.spent.hold(inp.floor, None, inp.agent);
             } else {

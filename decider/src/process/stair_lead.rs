@@ -10,6 +10,8 @@
 //! a lead it reached, or could not get nearer, is not taken again (the frontiers ranked for
 //! stairs take over).
 
+use mfnp_shared::category;
+
 use super::flights::Flight;
 use super::map_features::MapWindow;
 use crate::Point2;
@@ -66,13 +68,12 @@ impl StairLeads {
         &mut self,
         w: &MapWindow,
         found: &[Flight],
-        stairs_channel: Option<usize>,
         min_points: u8,
         floor: i32,
         agent: Point2,
     ) -> Option<Point2> {
         self.held = None;
-        let plane = w.plane(stairs_channel?);
+        let plane = w.plane(w.channel_of(category::STAIRS)?);
         if !agent.is_finite() || plane.len() != w.rows * w.cols {
             return None;
         }
@@ -107,7 +108,7 @@ impl StairLeads {
 /// True when `p` lies within [`FLIGHT_MARGIN_M`] of the flight's axis segment.
 fn near_flight(f: &Flight, p: Point2) -> bool {
     let a = &f.axis;
-    let t = ((p.x - a.centroid.x) * a.ux + (p.y - a.centroid.y) * a.uy).clamp(a.tmin, a.tmax);
+    let t = a.proj(&p).clamp(a.tmin, a.tmax);
     a.at(t).dist(p) < FLIGHT_MARGIN_M
 }
 
@@ -122,7 +123,7 @@ mod tests {
 
     /// A 5 m square map with one stair channel (channel 4) holding the given cells.
     fn map(stairs: &[(usize, usize)]) -> (Vec<u8>, Vec<u8>) {
-        let ids = vec![0, 0, 0, 0, mfnp_shared::category::STAIRS];
+        let ids = vec![0, 0, 0, 0, category::STAIRS];
         let mut cells = vec![0u8; ids.len() * N * N];
         for &(r, c) in stairs {
             cells[4 * N * N + r * N + c] = 5;
@@ -159,14 +160,14 @@ mod tests {
         let (c, ids) = map(&cells);
         let w = window(&c, &ids);
         let mut leads = StairLeads::default();
-        let lead = leads.pick(&w, &[], Some(4), 1, 0, AGENT).expect("a lead");
+        let lead = leads.pick(&w, &[], 1, 0, AGENT).expect("a lead");
         assert!(
             (lead.x - 80.5 * RES).abs() < 0.01 && (lead.y - 80.5 * RES).abs() < 0.01,
             "the patch's corner nearest the agent, not the stray cells: {lead:?}"
         );
         let (c, ids) = map(&[(20, 20), (20, 22), (22, 20)]);
         assert_eq!(
-            StairLeads::default().pick(&window(&c, &ids), &[], Some(4), 1, 0, AGENT),
+            StairLeads::default().pick(&window(&c, &ids), &[], 1, 0, AGENT),
             None
         );
     }
@@ -187,7 +188,7 @@ mod tests {
             direction: Direction::Down,
         };
         let mut leads = StairLeads::default();
-        assert_eq!(leads.pick(&w, &[flight], Some(4), 1, 0, AGENT), None);
+        assert_eq!(leads.pick(&w, &[flight], 1, 0, AGENT), None);
     }
 
     #[test]
@@ -195,19 +196,19 @@ mod tests {
         let (c, ids) = map(&patch(80, 80));
         let w = window(&c, &ids);
         let mut leads = StairLeads::default();
-        let lead = leads.pick(&w, &[], Some(4), 1, 0, AGENT).unwrap();
+        let lead = leads.pick(&w, &[], 1, 0, AGENT).unwrap();
         // On the way: not reached, moving, kept.
         let halfway = Point2::new(2.0, 2.0);
         assert!(!leads.reached(0, halfway));
         assert_eq!(leads.review(0, halfway), None);
-        assert_eq!(leads.pick(&w, &[], Some(4), 1, 0, halfway), Some(lead));
+        assert_eq!(leads.pick(&w, &[], 1, 0, halfway), Some(lead));
         // Near it: reached, spent, not taken again on this floor (the whole patch is near it).
         let near = Point2::new(lead.x - 0.5, lead.y - 0.5);
         assert!(leads.reached(0, near));
         assert_eq!(leads.review(0, near), Some(lead));
-        assert_eq!(leads.pick(&w, &[], Some(4), 1, 0, near), None);
+        assert_eq!(leads.pick(&w, &[], 1, 0, near), None);
         // Another floor's map with stairs at the same place: a lead there.
-        assert!(leads.pick(&w, &[], Some(4), 1, 1, near).is_some());
+        assert!(leads.pick(&w, &[], 1, 1, near).is_some());
     }
 
     #[test]
@@ -215,9 +216,9 @@ mod tests {
         let (c, ids) = map(&patch(80, 80));
         let w = window(&c, &ids);
         let mut leads = StairLeads::default();
-        leads.pick(&w, &[], Some(4), 1, 0, AGENT).unwrap();
+        leads.pick(&w, &[], 1, 0, AGENT).unwrap();
         let stuck = Point2::new(AGENT.x + 0.05, AGENT.y);
         assert!(leads.review(0, stuck).is_some());
-        assert_eq!(leads.pick(&w, &[], Some(4), 1, 0, stuck), None);
+        assert_eq!(leads.pick(&w, &[], 1, 0, stuck), None);
     }
 }
