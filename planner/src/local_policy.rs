@@ -125,7 +125,7 @@ impl Default for DiscreteParams {
             aim_cells: 20,
             aim_within_rad: PI,
             stall_stop_cells: 10.0,
-            approach_stop_cells: 16.0,
+            approach_stop_cells: 21.0,
         }
     }
 }

@@ -134,15 +134,15 @@ fn approach_closed_box(half: usize, params: NavParams) -> (Option<usize>, f32) {
     (None, x)
 }
 
-/// The box is 2 m wide: its nearest reachable cell is over 1 m from the goal, which is not the
-/// object's side. The agent goes up to the west wall and does not STOP there.
+/// The box is 2.4 m wide: its nearest reachable cell is over 1.2 m from the goal, beyond the
+/// success zone of any object there. The agent goes up to the west wall and does not STOP there.
 #[test]
 fn an_unreachable_goal_far_from_any_free_cell_is_approached_and_not_stopped_at() {
-    let (stopped, x) = approach_closed_box(20, NavParams::default());
+    let (stopped, x) = approach_closed_box(24, NavParams::default());
     assert_eq!(stopped, None, "x = {x}");
-    // Up to the box's west wall (column 60 = 3.0 m, less the inflation and the stop radius).
-    assert!(x > 3.0 - 0.6, "x = {x}");
-    assert!(x < 3.0, "x = {x}");
+    // Up to the box's west wall (column 56 = 2.8 m, less the inflation and the stop radius).
+    assert!(x > 2.8 - 0.6, "x = {x}");
+    assert!(x < 2.8, "x = {x}");
 }
 
 /// The box is 1 m wide (an object on a stand, mapped as one block with it): the nearest
@@ -156,6 +156,20 @@ fn an_unreachable_goal_beside_a_free_cell_is_stopped_at_there() {
     let mut never = NavParams::default();
     never.discrete.approach_stop_cells = 0.0;
     let (stopped, x) = approach_closed_box(10, never);
+    assert_eq!(stopped, None, "x = {x}");
+}
+
+/// The box is 1.8 m wide (a TV on a stand behind a plant, val 00171): the nearest reachable cell
+/// is about 1 m from the goal, inside the success zone, which reaches 1 m from the object's
+/// surface. The agent STOPs there; with the old 0.8 m it turned on the spot until the time ran out.
+#[test]
+fn an_unreachable_goal_a_metre_from_the_nearest_free_cell_is_stopped_at_there() {
+    let (stopped, x) = approach_closed_box(18, NavParams::default());
+    assert!(stopped.is_some(), "x = {x}");
+    assert!(x > 3.1 - 0.6 && x < 3.1, "x = {x}");
+    let mut old = NavParams::default();
+    old.discrete.approach_stop_cells = 16.0;
+    let (stopped, x) = approach_closed_box(18, old);
     assert_eq!(stopped, None, "x = {x}");
 }
 

@@ -40,7 +40,10 @@ pub struct PlannerConfig {
     /// nearer (it stands as close as the inflated map lets it).
     pub stall_stop_m: f32,
     /// Lockstep: an object goal cut off by the map is approached at the nearest reachable
-    /// point; STOP there when that point is at most this far from the goal. 0 = never.
+    /// point; STOP there when that point is at most this far from the goal. 0 = never. The
+    /// success zone reaches 1 m from the object's box (its view points lie on a 0.1 m grid) and
+    /// the goal point is a mapped cell of its surface, so 1.05 m (0.8 m before: val 00171
+    /// turned on the spot 1.03 m away, in the zone, for 90 steps, as good as a timeout).
     pub approach_stop_m: f32,
     /// Velocity limits (trot); the stair gait limits are the Go1's own.
     pub max_vx: f32,
@@ -63,7 +66,7 @@ impl Default for PlannerConfig {
             aim_m: 1.0,
             aim_within_deg: 180.0,
             stall_stop_m: 0.5,
-            approach_stop_m: 0.8,
+            approach_stop_m: 1.05,
             max_vx: 0.6,
             max_vy: 0.3,
             max_yaw_rate: 1.2,
