@@ -489,3 +489,39 @@ fn realtime(
     tracing::info!(ticks = seq, deadline_misses = misses, map_wakeups, stand_no_map = why_stand[0], stand_no_goal = why_stand[1], stand_no_link = why_stand[2], looked_around, stuck = nav.stuck_detections(), latency = ?hist.summary(), profile = %prof.log_line(), "planner stopping");
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::local_policy::DiscreteParams;
+
+    /// The library's lockstep defaults (what the tests drive) are the service's defaults (what
+    /// the config gives): each stop distance is written in both places.
+    #[test]
+    fn the_discrete_defaults_are_the_config_defaults_in_cells() {
+        let from_config = nav_params(&Config::default()).discrete;
+        let lib = DiscreteParams::default();
+        for (name, a, b) in [
+            (
+                "stop radius",
+                from_config.stop_radius_cells,
+                lib.stop_radius_cells,
+            ),
+            (
+                "stall stop",
+                from_config.stall_stop_cells,
+                lib.stall_stop_cells,
+            ),
+            (
+                "approach stop",
+                from_config.approach_stop_cells,
+                lib.approach_stop_cells,
+            ),
+        ] {
+            assert!(
+                (a - b).abs() < 1e-3,
+                "{name}: config {a} cells, library {b}"
+            );
+        }
+    }
+}

@@ -145,32 +145,34 @@ fn an_unreachable_goal_far_from_any_free_cell_is_approached_and_not_stopped_at()
     assert!(x < 2.8, "x = {x}");
 }
 
+/// Drives into a box `half` cells from the goal: with the defaults the agent STOPs at the west
+/// wall (x = `wall_x` m, less the inflation and the stop radius); with `short` (a smaller
+/// approach stop distance) it never does.
+fn stopped_at_the_west_wall_by_default_only(half: usize, wall_x: f32, short: f32) {
+    let (stopped, x) = approach_closed_box(half, NavParams::default());
+    assert!(stopped.is_some(), "x = {x}");
+    assert!(x > wall_x - 0.6 && x < wall_x, "x = {x}");
+    let mut params = NavParams::default();
+    params.discrete.approach_stop_cells = short;
+    let (stopped, x) = approach_closed_box(half, params);
+    assert_eq!(stopped, None, "x = {x}");
+}
+
 /// The box is 1 m wide (an object on a stand, mapped as one block with it): the nearest
 /// reachable cell is within `approach_stop_cells` of the goal, so the agent STOPs there, at the
 /// west wall; with that distance at 0 it never does.
 #[test]
 fn an_unreachable_goal_beside_a_free_cell_is_stopped_at_there() {
-    let (stopped, x) = approach_closed_box(10, NavParams::default());
-    assert!(stopped.is_some(), "x = {x}");
-    assert!(x > 3.5 - 0.6 && x < 3.5, "x = {x}");
-    let mut never = NavParams::default();
-    never.discrete.approach_stop_cells = 0.0;
-    let (stopped, x) = approach_closed_box(10, never);
-    assert_eq!(stopped, None, "x = {x}");
+    stopped_at_the_west_wall_by_default_only(10, 3.5, 0.0);
 }
 
 /// The box is 1.8 m wide (a TV on a stand behind a plant, val 00171): the nearest reachable cell
 /// is about 1 m from the goal, inside the success zone, which reaches 1 m from the object's
-/// surface. The agent STOPs there; with the old 0.8 m it turned on the spot until the time ran out.
+/// surface. The agent STOPs there; with the old 0.8 m (16 cells) it turned on the spot until the
+/// time ran out.
 #[test]
 fn an_unreachable_goal_a_metre_from_the_nearest_free_cell_is_stopped_at_there() {
-    let (stopped, x) = approach_closed_box(18, NavParams::default());
-    assert!(stopped.is_some(), "x = {x}");
-    assert!(x > 3.1 - 0.6 && x < 3.1, "x = {x}");
-    let mut old = NavParams::default();
-    old.discrete.approach_stop_cells = 16.0;
-    let (stopped, x) = approach_closed_box(18, old);
-    assert_eq!(stopped, None, "x = {x}");
+    stopped_at_the_west_wall_by_default_only(18, 3.1, 16.0);
 }
 
 /// A robot standing on the stairs it keeps off (a climb that timed out at the head of a flight)
