@@ -1,7 +1,9 @@
 //! Target detection: map evidence (enough cells in the target channel, not "any cell > 0"),
 //! double-checked by the VLM with `C = beta*P_seg + (1-beta)*P_vlm >= threshold`.
 //! A rejected detection's location is remembered so it does not retrigger; once confirmed the
-//! goal stays (whether it was reached is the planner's call).
+//! goal stays (whether it was reached is the planner's call) unless the robot stops getting
+//! nearer to it: an object with nowhere to stand beside it (a plant boxed in by furniture) is
+//! otherwise chased until the episode ends, while another one of its kind may be a room away.
 
 use serde::{Deserialize, Serialize};
 
@@ -21,6 +23,13 @@ pub struct TargetConfig {
     pub vlm_wait_steps: u32,
     /// Without any VLM answer, C = P_seg, and must reach this (stricter than `threshold`).
     pub seg_only_threshold: f32,
+    /// A confirmed target the robot has not got `give_up_progress_m` nearer to (straight line)
+    /// for this many steps is abandoned and suppressed within `give_up_radius_m`; 0: never.
+    pub give_up_steps: u32,
+    pub give_up_progress_m: f32,
+    /// Wider than `suppress_radius_m`: the cells nearest the robot move round the object's
+    /// outline as it walks, and one object must not be picked up again from its other side.
+    pub give_up_radius_m: f32,
 }
 
 impl Default for TargetConfig {
@@ -32,6 +41,9 @@ impl Default for TargetConfig {
             suppress_radius_m: 1.0,
             vlm_wait_steps: 15,
             seg_only_threshold: 0.9,
+            give_up_steps: 0,
+            give_up_progress_m: 0.25,
+            give_up_radius_m: 2.0,
         }
     }
 }
@@ -96,13 +108,24 @@ pub enum TargetEvent {
         c: f32,
         p_vlm: Option<f32>,
     },
+    /// The confirmed target was given up: no progress towards it for `give_up_steps`.
+    Abandoned {
+        step: u32,
+        point: Point2,
+        /// The robot's distance to it when it was given up.
+        distance_m: f32,
+    },
 }
 
 #[derive(Debug, Clone)]
 pub struct TargetDetector {
     cfg: TargetConfig,
     state: TargetState,
-    suppressed: Vec<Point2>,
+    /// Points (and their radius) detections near which are ignored.
+    suppressed: Vec<(Point2, f32)>,
+    /// While confirmed: the robot's distance to the target when it last got
+    /// `give_up_progress_m` nearer, and that step.
+    progress: Option<(f32, u32)>,
     next_check: u64,
     events: Vec<TargetEvent>,
 }
@@ -113,6 +136,7 @@ impl TargetDetector {
             cfg,
             state: TargetState::Searching,
             suppressed: Vec::new(),
+            progress: None,
             next_check: 1,
             events: Vec::new(),
         }
@@ -130,7 +154,8 @@ impl TargetDetector {
         }
     }
 
-    pub fn suppressed(&self) -> &[Point2] {
+    /// Detections within the radius of one of these points are ignored.
+    pub fn suppressed(&self) -> &[(Point2, f32)] {
         &self.suppressed
     }
 
@@ -146,10 +171,36 @@ impl TargetDetector {
         }
     }
 
-    fn is_suppressed(&self, p: Point2) -> bool {
-        self.suppressed
-            .iter()
-            .any(|s| s.dist(p) < self.cfg.suppress_radius_m)
+    pub fn is_suppressed(&self, p: Point2) -> bool {
+        self.suppressed.iter().any(|&(s, r)| s.dist(p) < r)
+    }
+
+    /// While a target is confirmed, watch the robot's distance to it; give it up (back to
+    /// searching, the target suppressed) once `give_up_steps` pass without progress.
+    pub fn watch_progress(&mut self, step: u32, agent: Point2) {
+        let TargetState::Confirmed { point, .. } = self.state else {
+            self.progress = None;
+            return;
+        };
+        if self.cfg.give_up_steps == 0 || !agent.is_finite() {
+            return;
+        }
+        let d = point.dist(agent);
+        match self.progress {
+            Some((mark, since)) if d > mark - self.cfg.give_up_progress_m => {
+                if step.saturating_sub(since) >= self.cfg.give_up_steps {
+                    self.suppressed.push((point, self.cfg.give_up_radius_m));
+                    self.state = TargetState::Searching;
+                    self.progress = None;
+                    self.events.push(TargetEvent::Abandoned {
+                        step,
+                        point,
+                        distance_m: d,
+                    });
+                }
+            }
+            _ => self.progress = Some((d, step)),
+        }
     }
 
     /// Feed this step's map evidence (None when the target channel is empty).
@@ -228,7 +279,7 @@ impl TargetDetector {
                 p_vlm,
             });
         } else {
-            self.suppressed.push(point);
+            self.suppressed.push((point, self.cfg.suppress_radius_m));
             self.state = TargetState::Searching;
             self.events.push(TargetEvent::Rejected {
                 step,

@@ -177,7 +177,7 @@ fn target_min_cells_rejection_suppression_and_confirmation() {
         d.drain_events().as_slice(),
         [TargetEvent::Rejected { .. }]
     ));
-    assert_eq!(d.suppressed(), &[Point2::new(1.0, 0.0)]);
+    assert_eq!(d.suppressed(), &[(Point2::new(1.0, 0.0), 1.0)]);
     // Same place again: suppressed, no new check.
     d.update(4, ev(80, 1.3, 1.0));
     assert!(d.drain_events().is_empty());
@@ -217,4 +217,66 @@ fn target_without_vlm_answer_decides_on_segmentation_alone() {
     check_id(&mut d);
     d.update(11, None);
     assert_eq!(d.goal(), Some(Point2::new(8.0, 0.0)));
+}
+
+/// A confirmed target the robot stops getting nearer to is given up after `give_up_steps`, and
+/// the object is then ignored (within the wider radius) while another one still counts.
+#[test]
+fn a_confirmed_target_without_progress_is_given_up() {
+    let cfg = TargetConfig {
+        vlm_wait_steps: 0,
+        give_up_steps: 100,
+        ..Default::default()
+    };
+    let mut d = TargetDetector::new(cfg);
+    d.update(0, ev(30, 5.0, 1.0));
+    check_id(&mut d);
+    d.update(0, None);
+    assert_eq!(d.goal(), Some(Point2::new(5.0, 0.0)));
+    d.drain_events();
+    // Walking in from x = 0 to 3.8 over 50 steps is progress, whatever the pace.
+    for s in 0..50 {
+        d.watch_progress(s, Point2::new(s as f32 * 0.08, 0.0));
+    }
+    // Then stuck 1.2 m short, shuffling by less than the 0.25 m that counts as progress.
+    for s in 50..148 {
+        let wobble = if s % 2 == 0 { 0.1 } else { 0.0 };
+        d.watch_progress(s, Point2::new(3.8 + wobble, 0.1));
+        assert_eq!(d.goal(), Some(Point2::new(5.0, 0.0)), "step {s}");
+    }
+    d.watch_progress(148, Point2::new(3.8, 0.0));
+    assert_eq!(d.goal(), None);
+    assert!(matches!(
+        d.drain_events().as_slice(),
+        [TargetEvent::Abandoned { step: 148, .. }]
+    ));
+    assert!(
+        d.is_suppressed(Point2::new(6.5, 0.5)),
+        "the object's far side"
+    );
+    // The same object seen again is ignored; another one is taken.
+    d.update(149, ev(30, 6.0, 1.0));
+    assert_eq!(d.state(), TargetState::Searching);
+    d.update(150, ev(30, 9.0, 1.0));
+    check_id(&mut d);
+    d.update(150, None);
+    assert_eq!(d.goal(), Some(Point2::new(9.0, 0.0)));
+}
+
+/// With `give_up_steps` 0 (the switch) a target is chased however long it takes.
+#[test]
+fn a_confirmed_target_is_kept_when_giving_up_is_off() {
+    let cfg = TargetConfig {
+        vlm_wait_steps: 0,
+        give_up_steps: 0,
+        ..Default::default()
+    };
+    let mut d = TargetDetector::new(cfg);
+    d.update(0, ev(30, 5.0, 1.0));
+    check_id(&mut d);
+    d.update(0, None);
+    for s in 0..1000 {
+        d.watch_progress(s, Point2::new(3.8, 0.0));
+    }
+    assert_eq!(d.goal(), Some(Point2::new(5.0, 0.0)));
 }

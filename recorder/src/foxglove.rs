@@ -316,7 +316,7 @@ pub fn event_json(e: &PolicyEvent) -> Value {
 pub fn event_log(e: &PolicyEvent) -> Value {
     use EventKind::*;
     let level = match EventKind::from_u16(e.kind) {
-        Some(Stuck | LlmFailure | Deadman | LinkLost | TargetRejected) => 3,
+        Some(Stuck | LlmFailure | Deadman | LinkLost | TargetRejected | TargetAbandoned) => 3,
         _ => 2,
     };
     let vals: Vec<String> = e

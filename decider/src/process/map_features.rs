@@ -51,19 +51,24 @@ impl<'a> MapWindow<'a> {
     }
 }
 
-/// Cells of the target channel with at least `min_points`, and the one nearest the agent.
+/// Cells of the target channel with at least `min_points`, less those `ignored` (near a
+/// rejected or abandoned detection), and the one nearest the agent.
 pub fn target_cells(
     w: &MapWindow,
     target: u8,
     min_points: u8,
     agent: Point2,
+    ignored: impl Fn(Point2) -> bool,
 ) -> Option<(u32, Point2)> {
     let plane = w.plane(w.channel_of(target)?);
     let (mut n, mut best) = (0u32, None::<(f32, Point2)>);
     for (i, &v) in plane.iter().enumerate() {
         if v >= min_points {
-            n += 1;
             let p = w.world(i / w.cols, i % w.cols);
+            if ignored(p) {
+                continue;
+            }
+            n += 1;
             let d = p.dist(agent);
             if best.is_none_or(|b| d < b.0) {
                 best = Some((d, p));

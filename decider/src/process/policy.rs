@@ -211,13 +211,16 @@ impl Policy {
         let step = inp.step;
 
         // 1. The target, confirmed by the VLM where one is configured.
-        let evidence = target_cells(&inp.map, inp.target, self.cfg.min_points, inp.agent).map(
-            |(cells, point)| TargetEvidence {
-                cells,
-                point,
-                p_seg: 1.0,
-            },
-        );
+        let detector = &self.detector;
+        let evidence = target_cells(&inp.map, inp.target, self.cfg.min_points, inp.agent, |p| {
+            detector.is_suppressed(p)
+        })
+        .map(|(cells, point)| TargetEvidence {
+            cells,
+            point,
+            p_seg: 1.0,
+        });
+        self.detector.watch_progress(step, inp.agent);
         self.detector.update(step, evidence);
         for ev in self.detector.drain_events() {
             match ev {
@@ -243,6 +246,13 @@ impl Policy {
                 } => events.push(event(
                     EventKind::TargetRejected,
                     &[point.x, point.y, c, p_vlm.unwrap_or(-1.0)],
+                    category::name(inp.target),
+                )),
+                TargetEvent::Abandoned {
+                    point, distance_m, ..
+                } => events.push(event(
+                    EventKind::TargetAbandoned,
+                    &[point.x, point.y, distance_m],
                     category::name(inp.target),
                 )),
             }

@@ -79,6 +79,7 @@ impl PolicyConfig {
             } else {
                 0
             },
+            give_up_steps: d.target_give_up_steps,
             ..TargetConfig::default()
         };
         Self {

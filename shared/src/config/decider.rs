@@ -45,6 +45,9 @@ pub struct DeciderConfig {
     pub confirm_threshold: f32,
     /// Minimum target cells in the map before a detection counts.
     pub min_target_cells: u32,
+    /// Give a confirmed target up after this many steps without getting 0.25 m nearer to it
+    /// (an object with nowhere to stand beside it); 0: chase it to the end.
+    pub target_give_up_steps: u32,
     pub llm: LlmConfig,
     pub vlm: LlmConfig,
 }
@@ -66,6 +69,7 @@ impl Default for DeciderConfig {
             beta: 0.5,
             confirm_threshold: 0.6,
             min_target_cells: 4,
+            target_give_up_steps: 150,
             llm: LlmConfig::default(),
             vlm: LlmConfig {
                 timeout_ms: 5000,

@@ -40,6 +40,8 @@ pub enum EventKind {
     LinkRestored = 13,
     EpisodeStart = 14,
     EpisodeEnd = 15,
+    /// A confirmed target given up for lack of progress (x, y, distance m).
+    TargetAbandoned = 16,
 }
 
 impl EventKind {
@@ -61,6 +63,7 @@ impl EventKind {
             LinkRestored,
             EpisodeStart,
             EpisodeEnd,
+            TargetAbandoned,
         ]
         .into_iter()
         .find(|k| *k as u16 == v)
