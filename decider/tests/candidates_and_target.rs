@@ -219,19 +219,25 @@ fn target_without_vlm_answer_decides_on_segmentation_alone() {
     assert_eq!(d.goal(), Some(Point2::new(8.0, 0.0)));
 }
 
-/// A confirmed target the robot stops getting nearer to is given up after `give_up_steps`, and
-/// the object is then ignored (within the wider radius) while another one still counts.
-#[test]
-fn a_confirmed_target_without_progress_is_given_up() {
+/// A detector without a VLM wait that has confirmed a target at x = 5 m at step 0.
+fn confirmed_at_x5(give_up_steps: u32) -> TargetDetector {
     let cfg = TargetConfig {
         vlm_wait_steps: 0,
-        give_up_steps: 100,
+        give_up_steps,
         ..Default::default()
     };
     let mut d = TargetDetector::new(cfg);
     d.update(0, ev(30, 5.0, 1.0));
     check_id(&mut d);
     d.update(0, None);
+    d
+}
+
+/// A confirmed target the robot stops getting nearer to is given up after `give_up_steps`, and
+/// the object is then ignored (within the wider radius) while another one still counts.
+#[test]
+fn a_confirmed_target_without_progress_is_given_up() {
+    let mut d = confirmed_at_x5(100);
     assert_eq!(d.goal(), Some(Point2::new(5.0, 0.0)));
     d.drain_events();
     // Walking in from x = 0 to 3.8 over 50 steps is progress, whatever the pace.
@@ -266,15 +272,7 @@ fn a_confirmed_target_without_progress_is_given_up() {
 /// With `give_up_steps` 0 (the switch) a target is chased however long it takes.
 #[test]
 fn a_confirmed_target_is_kept_when_giving_up_is_off() {
-    let cfg = TargetConfig {
-        vlm_wait_steps: 0,
-        give_up_steps: 0,
-        ..Default::default()
-    };
-    let mut d = TargetDetector::new(cfg);
-    d.update(0, ev(30, 5.0, 1.0));
-    check_id(&mut d);
-    d.update(0, None);
+    let mut d = confirmed_at_x5(0);
     for s in 0..1000 {
         d.watch_progress(s, Point2::new(3.8, 0.0));
     }

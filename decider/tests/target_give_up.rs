@@ -16,7 +16,8 @@ const RES: f32 = 0.05;
 const BED: u8 = category::OBJECT_BASE + 1;
 const AGENT: Point2 = Point2::new(2.0, 2.5);
 
-/// Channels: obstacle, explored, two unused (objects start at the fifth), bed. Free explored floor; beds at x 3.5 m and 6 m.
+/// Channels: obstacle, explored, two unused (objects start at the fifth), bed. Free explored
+/// floor; beds at x 3.5 m and 6 m.
 fn floor() -> (Vec<u8>, Vec<u8>) {
     let ids = vec![0, 0, 0, 0, BED];
     let n = ROWS * COLS;
