@@ -31,6 +31,9 @@ pub fn nav_params(cfg: &Config) -> NavParams {
     let res = cfg.mapper.resolution_m;
     p.traversible.inflate_radius =
         ((cfg.planner.robot_radius_m + cfg.planner.clearance_m) / res).round() as usize;
+    if cfg.planner.body_step {
+        p.footprint_radius = (cfg.planner.robot_radius_m / res).ceil() as usize;
+    }
     p.discrete.stop_radius_cells = cfg.planner.stop_radius_m / res;
     p.discrete.clearance_band_cells = (cfg.planner.clearance_cost_band_m / res).round() as usize;
     p.discrete.clearance_weight = cfg.planner.clearance_cost_weight;

@@ -76,6 +76,78 @@ pub fn segment_clear(
     })
 }
 
+/// The robot's own footprint, for a step the inflated map refuses: obstacle cells (channel
+/// value > `threshold`) keep `radius` cells off the path, collision marks are tested on it
+/// alone (they are never inflated, as in the traversible map).
+#[derive(Debug, Clone, Copy)]
+pub struct Footprint<'a> {
+    pub obstacle: &'a [u8],
+    pub threshold: u8,
+    pub marks: &'a [u8],
+    pub radius: usize,
+}
+
+impl Footprint<'_> {
+    fn cell_clear(&self, rows: usize, cols: usize, r: isize, c: isize) -> bool {
+        if r < 0 || c < 0 || r as usize >= rows || c as usize >= cols {
+            return false;
+        }
+        if self
+            .marks
+            .get(r as usize * cols + c as usize)
+            .is_some_and(|&m| m > 0)
+        {
+            return false;
+        }
+        let k = self.radius as isize;
+        for dr in -k..=k {
+            for dc in -k..=k {
+                let (rr, cc) = (r + dr, c + dc);
+                if dr * dr + dc * dc > k * k
+                    || rr < 0
+                    || cc < 0
+                    || rr as usize >= rows
+                    || cc as usize >= cols
+                {
+                    continue;
+                }
+                if self.obstacle[rr as usize * cols + cc as usize] > self.threshold {
+                    return false;
+                }
+            }
+        }
+        true
+    }
+
+    /// As `segment_clear`, for the footprint: the start cell excepted.
+    pub fn segment_clear(
+        &self,
+        rows: usize,
+        cols: usize,
+        from: (f32, f32),
+        to: (f32, f32),
+    ) -> bool {
+        if self.obstacle.len() != rows * cols || self.marks.len() != rows * cols {
+            return false;
+        }
+        let ((x0, y0), (x1, y1)) = (from, to);
+        let len = ((x1 - x0).powi(2) + (y1 - y0).powi(2)).sqrt();
+        let steps = (len / 0.25).ceil().max(1.0) as usize;
+        let start = (y0.floor() as isize, x0.floor() as isize);
+        let mut last = start;
+        (1..=steps).all(|k| {
+            let f = k as f32 / steps as f32;
+            let cell = (
+                (y0 + f * (y1 - y0)).floor() as isize,
+                (x0 + f * (x1 - x0)).floor() as isize,
+            );
+            let seen = cell == last || cell == start;
+            last = cell;
+            seen || self.cell_clear(rows, cols, cell.0, cell.1)
+        })
+    }
+}
+
 /// Discrete policy tunables (SemExp/L3MVN values as defaults).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DiscreteParams {
@@ -208,6 +280,21 @@ impl DiscretePolicy {
         pose: Pose2,
         goal_is_target: bool,
     ) -> Decision {
+        self.act_with(field, trav, None, pose, goal_is_target)
+    }
+
+    /// `act`, with the robot's `footprint` for a step along the planned heading that the
+    /// inflated map refuses while every heading it allows leads uphill: a passage the inflation
+    /// leaves two or three cells wide can lie between two headings of the turn lattice, and
+    /// the agent would walk away from it and back for the rest of the episode (val 00277).
+    pub fn act_with(
+        &mut self,
+        field: &FastMarcher,
+        trav: &[u8],
+        footprint: Option<Footprint<'_>>,
+        pose: Pose2,
+        goal_is_target: bool,
+    ) -> Decision {
         let p = self.params;
         let (rows, cols) = (field.rows(), field.cols());
         let (ar, ac) = pose.cell();
@@ -328,8 +415,16 @@ impl DiscretePolicy {
         } else {
             // Blocked inside the dead band: commit to the best reachable discrete heading.
             let best = self.best_heading(field, trav, pose);
+            let uphill = best.is_none_or(|(_, v)| v >= d0);
+            if uphill
+                && footprint.is_some_and(|f| self.footprint_forward_clear(&f, rows, cols, pose))
+            {
+                self.committed = None;
+                dec.action = Action::MoveForward;
+                return dec;
+            }
             dec.boxed_in = best.is_none();
-            let h = best.unwrap_or(pose.heading + p.turn_rad);
+            let h = best.map_or(pose.heading + p.turn_rad, |b| b.0);
             self.committed = Some(h.rem_euclid(2.0 * PI));
             dec.action = if wrap(h - pose.heading) >= 0.0 {
                 Action::TurnLeft
@@ -338,6 +433,23 @@ impl DiscretePolicy {
             };
         }
         dec
+    }
+
+    fn footprint_forward_clear(
+        &self,
+        footprint: &Footprint<'_>,
+        rows: usize,
+        cols: usize,
+        pose: Pose2,
+    ) -> bool {
+        let (s, c) = pose.heading.sin_cos();
+        let d = self.params.step_cells;
+        footprint.segment_clear(
+            rows,
+            cols,
+            (pose.x, pose.y),
+            (pose.x + d * c, pose.y + d * s),
+        )
     }
 
     fn forward_clear(&self, trav: &[u8], rows: usize, cols: usize, pose: Pose2) -> bool {
@@ -355,12 +467,12 @@ impl DiscretePolicy {
     }
 
     /// Among the headings reachable by whole turns, the one whose clear forward step lands on
-    /// the lowest field value (the current heading excluded: it is blocked).
-    fn best_heading(&self, field: &FastMarcher, trav: &[u8], pose: Pose2) -> Option<f32> {
+    /// the lowest field value (the current heading excluded: it is blocked), with that value.
+    fn best_heading(&self, field: &FastMarcher, trav: &[u8], pose: Pose2) -> Option<(f32, f32)> {
         let p = self.params;
         let n = (2.0 * PI / p.turn_rad).round().max(1.0) as i32;
         let (rows, cols) = (field.rows(), field.cols());
-        let mut best: Option<(f32, f32)> = None;
+        let mut best: Option<(f32, f32, f32)> = None;
         for k in 1..n {
             let h = pose.heading + k as f32 * p.turn_rad;
             let (s, c) = h.sin_cos();
@@ -373,10 +485,10 @@ impl DiscretePolicy {
             let turns = k.min(n - k) as f32;
             let cost = v + 0.01 * turns;
             if v.is_finite() && best.is_none_or(|b| cost < b.0) {
-                best = Some((cost, h));
+                best = Some((cost, h, v));
             }
         }
-        best.map(|b| b.1)
+        best.map(|b| (b.1, b.2))
     }
 }
 

@@ -9,8 +9,8 @@ use crate::fmm::{FastMarcher, SolveOptions, Sources};
 use crate::goal_cells::{disc, lay_goal, nearest_reached};
 use crate::inflate::{build_traversible, Inflater, TraversibleParams};
 use crate::local_policy::{
-    segment_clear, velocity_command, Action, Decision, DiscreteParams, DiscretePolicy, Pose2,
-    PursuitParams, VelocityCommand, VelocityLimits,
+    segment_clear, velocity_command, Action, Decision, DiscreteParams, DiscretePolicy, Footprint,
+    Pose2, PursuitParams, VelocityCommand, VelocityLimits,
 };
 use crate::stuck::{StuckMonitor, StuckParams};
 
@@ -66,6 +66,9 @@ pub struct NavParams {
     pub pursuit: PursuitParams,
     pub collision: CollisionParams,
     pub stuck: StuckParams,
+    /// The robot's own radius, cells, for the lockstep step the inflated map refuses (see
+    /// `DiscretePolicy::act_with`); 0 = the inflated map alone.
+    pub footprint_radius: usize,
 }
 
 /// Collision marks this close to the agent are dropped when they make the goal unreachable.
@@ -438,7 +441,14 @@ impl Navigator {
         if self.prepare(map, goal, pose) {
             let near = |off: f32| off <= self.params.discrete.approach_stop_cells;
             let stop = goal.stop_at_goal && self.approaching.is_none_or(near);
-            self.policy.act(&self.fmm, &self.trav, pose, stop)
+            let footprint = (self.params.footprint_radius > 0).then_some(Footprint {
+                obstacle: map.obstacle,
+                threshold: self.params.traversible.obstacle_threshold,
+                marks: &self.window_marks,
+                radius: self.params.footprint_radius,
+            });
+            self.policy
+                .act_with(&self.fmm, &self.trav, footprint, pose, stop)
         } else {
             Decision {
                 action: Action::TurnLeft,

@@ -45,6 +45,12 @@ pub struct PlannerConfig {
     /// the goal point is a mapped cell of its surface, so 1.05 m (0.8 m before: val 00171
     /// turned on the spot 1.03 m away, in the zone, for 90 steps, as good as a timeout).
     pub approach_stop_m: f32,
+    /// Lockstep: when the step along the planned heading is blocked in the inflated map and
+    /// every clear whole-turn heading leads uphill, step on anyway if the robot's own radius
+    /// fits. A passage the inflation leaves two or three cells wide can lie between two
+    /// headings of the 30 degree lattice; without this the agent walks away and back for the
+    /// rest of the episode (val 00277). Off = the inflated map alone.
+    pub body_step: bool,
     /// Velocity limits (trot); the stair gait limits are the Go1's own.
     pub max_vx: f32,
     pub max_vy: f32,
@@ -67,6 +73,7 @@ impl Default for PlannerConfig {
             aim_within_deg: 180.0,
             stall_stop_m: 0.5,
             approach_stop_m: 1.05,
+            body_step: true,
             max_vx: 0.6,
             max_vy: 0.3,
             max_yaw_rate: 1.2,
