@@ -8,6 +8,7 @@ mod llm_glue;
 pub mod map_features;
 pub mod policy;
 mod policy_config;
+mod stair_foot;
 mod stair_lead;
 pub mod way;
 

@@ -155,7 +155,7 @@ impl Policy {
             selector: CandidateSelector::new(cfg.selector.clone()),
             spent: SpentGoals::new(cfg.spent),
             seek_stairs: false,
-            leads: StairLeads::default(),
+            leads: StairLeads::new(cfg.stair_foot_leads),
             scratch: FrontierScratch::default(),
             cfg,
             episode: u32::MAX,

@@ -25,6 +25,8 @@ pub struct PolicyConfig {
     pub seek_stairs: bool,
     /// While seeking stairs, walk to stair cells seen that are not a flight (`stair_lead.rs`).
     pub stair_leads: bool,
+    /// ... at a flight's guessed foot first when only its upper part is seen (`stair_foot.rs`).
+    pub stair_foot_leads: bool,
     pub target: TargetConfig,
     pub frontier: FrontierParams,
     pub replan_every: u32,
@@ -96,6 +98,7 @@ impl PolicyConfig {
             spent: d.spent_goals.then(SpentConfig::default),
             seek_stairs: d.seek_stairs,
             stair_leads: d.stair_leads,
+            stair_foot_leads: d.stair_foot_leads,
             target,
             frontier: FrontierParams {
                 alpha: d.alpha,

@@ -11,6 +11,7 @@
 //! stairs take over).
 
 use mfnp_shared::category;
+use mfnp_shared::msg::{stair_height_m, CH_TAG_STAIR_HEIGHT};
 
 use super::flights::Flight;
 use super::map_features::MapWindow;
@@ -32,9 +33,14 @@ const MIN_MOVE_M: f32 = 0.15;
 const SPENT_RADIUS_M: f32 = 2.0;
 /// Sorted by distance, this many nearest cells are tried as the lead.
 const TRIED: usize = 64;
+/// The stair cells this near a lead are the part of a flight its foot is guessed from.
+const FOOT_CLUSTER_M: f32 = 2.0;
 
 #[derive(Debug, Clone, Default)]
 pub(super) struct StairLeads {
+    /// Walk to the guessed foot of a flight whose upper part alone is seen (`stair_foot.rs`)
+    /// before its cells themselves.
+    feet: bool,
     /// (floor, lead).
     spent: Vec<(i32, Point2)>,
     /// The lead in force: floor, lead, the agent where it was picked.
@@ -42,6 +48,13 @@ pub(super) struct StairLeads {
 }
 
 impl StairLeads {
+    pub fn new(feet: bool) -> Self {
+        Self {
+            feet,
+            ..Self::default()
+        }
+    }
+
     /// True when the lead in force is reached (a re-pick is due at once).
     pub fn reached(&self, floor: i32, agent: Point2) -> bool {
         self.held
@@ -77,31 +90,54 @@ impl StairLeads {
         if !agent.is_finite() || plane.len() != w.rows * w.cols {
             return None;
         }
-        let free: Vec<Point2> = plane
+        let heights = w
+            .channel_of(CH_TAG_STAIR_HEIGHT)
+            .map(|ch| w.plane(ch))
+            .filter(|h| h.len() == plane.len());
+        // Each cell with its height above this floor, where the map has one.
+        let free: Vec<(Point2, Option<f32>)> = plane
             .iter()
             .enumerate()
             .filter(|&(_, &v)| v >= min_points)
-            .map(|(i, _)| w.world(i / w.cols, i % w.cols))
-            .filter(|p| {
-                !found.iter().any(|f| near_flight(f, *p))
-                    && !self
-                        .spent
-                        .iter()
-                        .any(|&(fl, s)| fl == floor && s.dist(*p) < SPENT_RADIUS_M)
+            .map(|(i, _)| {
+                let h = heights.and_then(|h| stair_height_m(h[i]));
+                (w.world(i / w.cols, i % w.cols), h)
             })
+            .filter(|(p, _)| !found.iter().any(|f| near_flight(f, *p)) && !self.is_spent(floor, *p))
             .collect();
         if free.len() < MIN_CELLS {
             return None;
         }
-        let mut order: Vec<(f32, Point2)> = free.iter().map(|p| (p.dist(agent), *p)).collect();
+        let mut order: Vec<(f32, Point2)> = free.iter().map(|(p, _)| (p.dist(agent), *p)).collect();
         order.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let lead = order
-            .iter()
-            .take(TRIED)
-            .map(|o| o.1)
-            .find(|p| free.iter().filter(|q| q.dist(*p) < CLUSTER_M).count() >= MIN_CELLS)?;
+        let lead =
+            order.iter().take(TRIED).map(|o| o.1).find(|p| {
+                free.iter().filter(|(q, _)| q.dist(*p) < CLUSTER_M).count() >= MIN_CELLS
+            })?;
+        let lead = if self.feet {
+            self.foot_of(&free, lead, floor).unwrap_or(lead)
+        } else {
+            lead
+        };
         self.held = Some((floor, lead, agent));
         Some(lead)
+    }
+
+    fn is_spent(&self, floor: i32, p: Point2) -> bool {
+        self.spent
+            .iter()
+            .any(|&(fl, s)| fl == floor && s.dist(p) < SPENT_RADIUS_M)
+    }
+
+    /// The guessed foot of the flight `lead` is the upper part of, unless already spent.
+    fn foot_of(&self, free: &[(Point2, Option<f32>)], lead: Point2, floor: i32) -> Option<Point2> {
+        let part: Option<Vec<(Point2, f32)>> = free
+            .iter()
+            .filter(|(q, _)| q.dist(lead) < FOOT_CLUSTER_M)
+            .map(|&(q, h)| h.map(|h| (q, h)))
+            .collect();
+        let foot = super::stair_foot::foot_estimate(&part?)?;
+        (!self.is_spent(floor, foot)).then_some(foot)
     }
 }
 
@@ -209,6 +245,43 @@ mod tests {
         assert_eq!(leads.pick(&w, &[], 1, 0, near), None);
         // Another floor's map with stairs at the same place: a lead there.
         assert!(leads.pick(&w, &[], 1, 1, near).is_some());
+    }
+
+    /// The top 1 m of a flight rising along +x (0.6 m per m) whose foot is at x = 1.0 m: cells
+    /// from x = 4.0 to 4.5 m, 1 m wide, with their heights.
+    fn flight_top() -> (Vec<u8>, Vec<u8>) {
+        let ids = vec![0, 0, 0, 0, category::STAIRS, CH_TAG_STAIR_HEIGHT];
+        let mut cells = vec![0u8; ids.len() * N * N];
+        for r in 60..80 {
+            for c in 80..=90 {
+                let x = (c as f32 + 0.5) * RES;
+                cells[4 * N * N + r * N + c] = 5;
+                cells[5 * N * N + r * N + c] = mfnp_shared::msg::stair_height_code((x - 1.0) * 0.6);
+            }
+        }
+        (cells, ids)
+    }
+
+    #[test]
+    fn the_top_of_a_flight_leads_to_its_guessed_foot_first_then_to_itself() {
+        let (c, ids) = flight_top();
+        let w = window(&c, &ids);
+        let mut leads = StairLeads::new(true);
+        let foot = leads.pick(&w, &[], 1, 0, AGENT).expect("a lead");
+        assert!(
+            (foot.x - 1.0).abs() < 0.15 && (foot.y - 3.5).abs() < 0.1,
+            "{foot:?}"
+        );
+        // The foot reached and spent: the top's own cells are the lead.
+        let at_foot = Point2::new(foot.x + 0.2, foot.y);
+        assert_eq!(leads.review(0, at_foot), Some(foot));
+        let top = leads.pick(&w, &[], 1, 0, at_foot).expect("the top");
+        assert!(top.x >= 4.0, "{top:?}");
+        // Switched off: the cells at once.
+        let cell = StairLeads::new(false)
+            .pick(&w, &[], 1, 0, AGENT)
+            .expect("a lead");
+        assert!(cell.x >= 4.0, "{cell:?}");
     }
 
     #[test]

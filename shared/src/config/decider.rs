@@ -39,6 +39,10 @@ pub struct DeciderConfig {
     /// While seeking stairs, walk to the nearest stair cells seen that are not told apart as a
     /// flight (the top of a flight glimpsed through a door) and look, before ranking frontiers.
     pub stair_leads: bool,
+    /// A lead whose stair cells all stand high above the floor (a flight's top seen from below)
+    /// is walked to at the flight's guessed foot first: down the cells' height gradient, the
+    /// top's height over a 0.6 slope away (`decider/src/process/stair_foot.rs`).
+    pub stair_foot_leads: bool,
     /// Weight of the segmentation in C = beta * P_seg + (1 - beta) * P_vlm.
     pub beta: f32,
     /// Accept a detection when C reaches this.
@@ -66,6 +70,7 @@ impl Default for DeciderConfig {
             spent_goals: true,
             seek_stairs: true,
             stair_leads: true,
+            stair_foot_leads: true,
             beta: 0.5,
             confirm_threshold: 0.6,
             min_target_cells: 4,
