@@ -37,6 +37,55 @@ const MIN_SLOPE: f32 = 0.1;
 /// Length of the end bands whose heights are averaged, metres (at most a third of the flight).
 const END_BAND_M: f32 = 0.5;
 
+/// The sums of a least-squares plane h = h0 + b (x - cx) + c (y - cy) through heights at points,
+/// about a centre (cx, cy) and a mean height.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct HeightFit {
+    sxx: f32,
+    sxy: f32,
+    syy: f32,
+    sxh: f32,
+    syh: f32,
+    /// Determinant of the normal equations: 0 when the points lie on one line.
+    pub det: f32,
+}
+
+impl HeightFit {
+    pub fn of(cells: impl Iterator<Item = (Point2, f32)>, centre: Point2, mean_h: f32) -> Self {
+        let (mut sxx, mut sxy, mut syy, mut sxh, mut syh) = (0.0f32, 0.0, 0.0, 0.0, 0.0);
+        for (p, h) in cells {
+            let (dx, dy, dh) = (p.x - centre.x, p.y - centre.y, h - mean_h);
+            sxx += dx * dx;
+            sxy += dx * dy;
+            syy += dy * dy;
+            sxh += dx * dh;
+            syh += dy * dh;
+        }
+        let det = sxx * syy - sxy * sxy;
+        Self {
+            sxx,
+            sxy,
+            syy,
+            sxh,
+            syh,
+            det,
+        }
+    }
+
+    /// Sum of squared distances from the centre (the points' spread).
+    pub fn spread(&self) -> f32 {
+        self.sxx + self.syy
+    }
+
+    /// (b, c): the height gained per metre along x and y (non-finite when `det` is 0).
+    pub fn gradient(&self) -> (f32, f32) {
+        (
+            (self.syy * self.sxh - self.sxy * self.syh) / self.det,
+            (self.sxx * self.syh - self.sxy * self.sxh) / self.det,
+        )
+    }
+}
+
 /// Principal axis of a set of points: centroid, unit direction, projection range.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Axis {
@@ -85,18 +134,9 @@ impl Axis {
     /// seen (a flight seen half-way is about as wide as long). `None` when nothing slopes.
     pub fn uphill(pts: &[Point2], hs: &[f32]) -> Option<Axis> {
         let mut a = Axis::of(pts)?;
-        let (mut sxx, mut sxy, mut syy, mut sxh, mut syh) = (0.0f32, 0.0, 0.0, 0.0, 0.0);
         let hm = hs.iter().sum::<f32>() / hs.len().max(1) as f32;
-        for (p, &h) in pts.iter().zip(hs) {
-            let (dx, dy, dh) = (p.x - a.centroid.x, p.y - a.centroid.y, h - hm);
-            sxx += dx * dx;
-            sxy += dx * dy;
-            syy += dy * dy;
-            sxh += dx * dh;
-            syh += dy * dh;
-        }
-        let det = sxx * syy - sxy * sxy;
-        if det.abs() < 1e-9 {
+        let fit = HeightFit::of(pts.iter().copied().zip(hs.iter().copied()), a.centroid, hm);
+        if fit.det.abs() < 1e-9 {
             // All points on one line: the shape axis, pointed uphill.
             let up = pts
                 .iter()
@@ -109,8 +149,7 @@ impl Axis {
             let k = up.signum();
             (a.ux, a.uy) = (a.ux * k, a.uy * k);
         } else {
-            let b = (syy * sxh - sxy * syh) / det;
-            let c = (sxx * syh - sxy * sxh) / det;
+            let (b, c) = fit.gradient();
             let g = (b * b + c * c).sqrt();
             if g.is_nan() || g <= MIN_SLOPE {
                 return None;

@@ -7,6 +7,7 @@
 //! 4 m down the corridor, was only seen at step 454). The heights of those cells say which way
 //! the flight falls, and a flight's slope says how far the foot is.
 
+use super::flights::HeightFit;
 use crate::Point2;
 
 /// Rise per metre of run of a flight (17-18 cm risers on 28-30 cm treads).
@@ -37,22 +38,12 @@ pub(super) fn foot_estimate(cells: &[(Point2, f32)]) -> Option<Point2> {
     let (mx, my, mh) = cells.iter().fold((0.0, 0.0, 0.0), |(x, y, h), &(p, ph)| {
         (x + p.x / n, y + p.y / n, h + ph / n)
     });
-    let (mut sxx, mut sxy, mut syy, mut sxh, mut syh) = (0.0f32, 0.0, 0.0, 0.0, 0.0);
-    for &(p, h) in cells {
-        let (dx, dy, dh) = (p.x - mx, p.y - my, h - mh);
-        sxx += dx * dx;
-        sxy += dx * dy;
-        syy += dy * dy;
-        sxh += dx * dh;
-        syh += dy * dh;
-    }
-    let det = sxx * syy - sxy * sxy;
+    let fit = HeightFit::of(cells.iter().copied(), Point2::new(mx, my), mh);
     // Collinear cells (a line seen edge on) leave the gradient across them unknown.
-    if det <= 1e-6 * (sxx + syy).powi(2) || det <= 0.0 {
+    if fit.det <= 1e-6 * fit.spread().powi(2) || fit.det <= 0.0 {
         return None;
     }
-    let gx = (syy * sxh - sxy * syh) / det;
-    let gy = (sxx * syh - sxy * sxh) / det;
+    let (gx, gy) = fit.gradient();
     let g = gx.hypot(gy);
     if g.is_nan() || g < MIN_GRADIENT {
         return None;
