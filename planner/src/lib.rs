@@ -12,6 +12,7 @@ pub mod collision;
 pub mod control_loop;
 pub mod fmm;
 pub mod fmm_cli;
+pub mod footprint;
 pub mod frontier;
 pub mod goal_cells;
 pub mod grid;

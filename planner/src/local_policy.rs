@@ -6,6 +6,7 @@
 //! in cells: x = column, y = row, heading = atan2(d_row, d_col) (see the crate doc).
 
 use crate::fmm::FastMarcher;
+use crate::footprint::Footprint;
 use std::f32::consts::PI;
 
 /// Agent pose in grid cells.
@@ -63,89 +64,28 @@ pub fn segment_clear(
     x1: f32,
     y1: f32,
 ) -> bool {
+    segment_cells((x0, y0), (x1, y1)).all(|(r, c)| free_at(trav, rows, cols, r, c))
+}
+
+/// The (row, col) cells under the segment from `from` to `to` (x, y in cells), sampled every
+/// quarter cell, the start cell left out.
+pub(crate) fn segment_cells(
+    from: (f32, f32),
+    to: (f32, f32),
+) -> impl Iterator<Item = (isize, isize)> {
+    let ((x0, y0), (x1, y1)) = (from, to);
     let len = ((x1 - x0).powi(2) + (y1 - y0).powi(2)).sqrt();
     let steps = (len / 0.25).ceil().max(1.0) as usize;
     let start = (y0.floor() as isize, x0.floor() as isize);
-    (1..=steps).all(|k| {
-        let f = k as f32 / steps as f32;
-        let (r, c) = (
-            (y0 + f * (y1 - y0)).floor() as isize,
-            (x0 + f * (x1 - x0)).floor() as isize,
-        );
-        (r, c) == start || free_at(trav, rows, cols, r, c)
-    })
-}
-
-/// The robot's own footprint, for a step the inflated map refuses: obstacle cells (channel
-/// value > `threshold`) keep `radius` cells off the path, collision marks are tested on it
-/// alone (they are never inflated, as in the traversible map).
-#[derive(Debug, Clone, Copy)]
-pub struct Footprint<'a> {
-    pub obstacle: &'a [u8],
-    pub threshold: u8,
-    pub marks: &'a [u8],
-    pub radius: usize,
-}
-
-impl Footprint<'_> {
-    fn cell_clear(&self, rows: usize, cols: usize, r: isize, c: isize) -> bool {
-        if r < 0 || c < 0 || r as usize >= rows || c as usize >= cols {
-            return false;
-        }
-        if self
-            .marks
-            .get(r as usize * cols + c as usize)
-            .is_some_and(|&m| m > 0)
-        {
-            return false;
-        }
-        let k = self.radius as isize;
-        for dr in -k..=k {
-            for dc in -k..=k {
-                let (rr, cc) = (r + dr, c + dc);
-                if dr * dr + dc * dc > k * k
-                    || rr < 0
-                    || cc < 0
-                    || rr as usize >= rows
-                    || cc as usize >= cols
-                {
-                    continue;
-                }
-                if self.obstacle[rr as usize * cols + cc as usize] > self.threshold {
-                    return false;
-                }
-            }
-        }
-        true
-    }
-
-    /// As `segment_clear`, for the footprint: the start cell excepted.
-    pub fn segment_clear(
-        &self,
-        rows: usize,
-        cols: usize,
-        from: (f32, f32),
-        to: (f32, f32),
-    ) -> bool {
-        if self.obstacle.len() != rows * cols || self.marks.len() != rows * cols {
-            return false;
-        }
-        let ((x0, y0), (x1, y1)) = (from, to);
-        let len = ((x1 - x0).powi(2) + (y1 - y0).powi(2)).sqrt();
-        let steps = (len / 0.25).ceil().max(1.0) as usize;
-        let start = (y0.floor() as isize, x0.floor() as isize);
-        let mut last = start;
-        (1..=steps).all(|k| {
+    (1..=steps)
+        .map(move |k| {
             let f = k as f32 / steps as f32;
-            let cell = (
+            (
                 (y0 + f * (y1 - y0)).floor() as isize,
                 (x0 + f * (x1 - x0)).floor() as isize,
-            );
-            let seen = cell == last || cell == start;
-            last = cell;
-            seen || self.cell_clear(rows, cols, cell.0, cell.1)
+            )
         })
-    }
+        .filter(move |&cell| cell != start)
 }
 
 /// Discrete policy tunables (SemExp/L3MVN values as defaults).

@@ -6,11 +6,12 @@ use std::collections::HashMap;
 
 use crate::collision::{mark_block, CollisionEvent, CollisionHandler, CollisionParams};
 use crate::fmm::{FastMarcher, SolveOptions, Sources};
+use crate::footprint::Footprint;
 use crate::goal_cells::{disc, lay_goal, nearest_reached};
 use crate::inflate::{build_traversible, Inflater, TraversibleParams};
 use crate::local_policy::{
-    segment_clear, velocity_command, Action, Decision, DiscreteParams, DiscretePolicy, Footprint,
-    Pose2, PursuitParams, VelocityCommand, VelocityLimits,
+    segment_clear, velocity_command, Action, Decision, DiscreteParams, DiscretePolicy, Pose2,
+    PursuitParams, VelocityCommand, VelocityLimits,
 };
 use crate::stuck::{StuckMonitor, StuckParams};
 

@@ -3,8 +3,9 @@
 //! with the inflated map alone every clear heading leads uphill and it walks away and back.
 
 use mfnp_planner::fmm::{FastMarcher, SolveOptions, Sources};
+use mfnp_planner::footprint::Footprint;
 use mfnp_planner::inflate::{build_traversible, Inflater, TraversibleParams};
-use mfnp_planner::local_policy::{wrap, Action, DiscreteParams, DiscretePolicy, Footprint, Pose2};
+use mfnp_planner::local_policy::{wrap, Action, DiscreteParams, DiscretePolicy, Pose2};
 
 const ROWS: usize = 100;
 const COLS: usize = 120;
