@@ -128,6 +128,38 @@ fn a_flight_seen_in_stripes_from_its_head_is_one_flight_going_down() {
 }
 
 #[test]
+fn a_flight_seen_in_stripes_two_treads_apart_is_one_flight_going_down() {
+    // val 00012 (step 228, mapped from the landing beside the head): from farther off each
+    // nosing hides the tread behind it and the one behind that, so the stripes lie up to 11
+    // cells (two treads) apart; the robot walked to the stripes, spent them as leads and stayed
+    // a floor above the sofa for the rest of the episode.
+    let mut m = Map::new();
+    m.explored();
+    let falls = falling_from(70);
+    let stripes = [
+        (65, 66),
+        (59, 61),
+        (48, 50),
+        (42, 44),
+        (31, 32),
+        (20, 21),
+        (9, 10),
+    ];
+    for (c0, c1) in stripes {
+        m.flight((20, 44), (c0, c1), |c| falls(c));
+    }
+    m.flight((20, 44), (70, 77), |_| 0.0);
+    // The flight it came down by, beside it behind a wall, is told apart (it goes up from here),
+    // so no guess from all stair cells stands in for the flight down.
+    m.flight((47, 71), (10, 70), |c| 0.6 * (70.0 - c as f32) * RES);
+    let agent = Point2::new(x_of(78), x_of(32));
+    let r = stair_region(&m.window(6), 2, agent, 0, Way::Only(Direction::Down)).expect("a flight");
+    assert_eq!(r.direction, Direction::Down);
+    assert!(r.entrance.x > x_of(58), "entrance {:?}", r.entrance);
+    assert!(r.far_end.x < x_of(20), "far end {:?}", r.far_end);
+}
+
+#[test]
 fn the_foot_of_a_flight_up_beside_the_head_of_a_flight_down_in_stripes_stays_apart() {
     // val 00040: both flights start at the east end of a stairwell, one wall (3 rows) apart; the
     // flight down is seen in stripes. Its entrance must lie on its own axis, not between the

@@ -16,11 +16,13 @@ const JOIN_M: f32 = 0.5;
 /// Stair cells this far above (below) the floor belong to a flight going up (down); cells within
 /// it of the floor can be the level end of either.
 const SPLIT_M: f32 = 0.4;
-/// Stair cells of a flight down this many cells apart (0.3 m, a tread) still belong to it.
+/// Stair cells of a flight down this many cells apart (0.6 m, two treads) still belong to it.
 /// Looking down a flight from near its head, each tread's nosing hides the back of the tread
 /// below: the map holds a stripe of one or two cells per tread, 0.28 m apart (val 00088: a
-/// flight beside the start, in stripes from step 11, never told apart as one).
-const GAP_CELLS: i32 = 6;
+/// flight beside the start, in stripes from step 11, never told apart as one); from the landing
+/// beside the head, every other tread is hidden as well, stripes 0.55 m apart (val 00012: the
+/// flight on to the sofa's floor never told apart, the robot stayed a floor above it).
+const GAP_CELLS: i32 = 12;
 /// Only cells this far below the floor bridge such gaps: treads seen from above are below it,
 /// while level stair cells are also where flights meet (val 00040: the foot of a flight up
 /// beside the head of the flight down joined it across the wall between them, and the robot
