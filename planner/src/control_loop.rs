@@ -14,8 +14,8 @@ use std::time::Duration;
 use mfnp_shared::config::{Config, RunMode};
 use mfnp_shared::msg::{
     LocalMap, NavCmd, NavGoal, RobotState, CH_EXPLORED, CH_OBSTACLE, CMD_DISCRETE, CMD_STAND,
-    CMD_VELOCITY, GAIT_STAIRS, GAIT_TROT, GOAL_NONE, GOAL_STAIRS_TRAVERSE, GOAL_STOP, LINK_OK,
-    MODE_WALK,
+    CMD_VELOCITY, GAIT_STAIRS, GAIT_TROT, GOAL_NONE, GOAL_STAIRS_ENTRY, GOAL_STAIRS_TRAVERSE,
+    GOAL_STOP, LINK_OK, MODE_WALK,
 };
 use mfnp_shared::runtime::{
     create_node, ms_to_ns, now_ns, Inlet, LatencyHistogram, Outlet, Profiler, Shutdown, Systemd,
@@ -74,6 +74,9 @@ pub fn goal_spec(g: &NavGoal) -> Option<GoalSpec> {
         y: g.y,
         radius_m: g.radius_m,
         stop_at_goal: g.stop_at_goal != 0,
+        // A flight's entrance cut off by the map (val tuning 00038: placed where the flight's
+        // level end is walled in) was turned at on the spot until the walk to it timed out.
+        approach_if_cut_off: g.stop_at_goal != 0 || g.kind == GOAL_STAIRS_ENTRY,
         block: (g.block_radius_m > 0.0).then_some((g.block_x, g.block_y, g.block_radius_m)),
     })
 }

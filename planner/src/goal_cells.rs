@@ -11,6 +11,14 @@ use crate::navigate::{GoalSpec, MapView};
 pub(crate) fn lay_goal(mask: &mut [u8], trav: &[u8], map: &MapView, goal: &GoalSpec) -> bool {
     let radius = goal.radius_m.max(map.resolution_m);
     if disc(mask, map, goal.x, goal.y, radius) == 0 {
+        let (cx, cy) = map.to_cells(goal.x, goal.y);
+        tracing::debug!(
+            cx,
+            cy,
+            rows = map.rows,
+            cols = map.cols,
+            "goal off the map window"
+        );
         return false;
     }
     if goal.stop_at_goal {

@@ -56,6 +56,10 @@ pub struct GoalSpec {
     pub radius_m: f32,
     /// STOP on arrival (object goals) rather than only reporting `reached`.
     pub stop_at_goal: bool,
+    /// When the goal is cut off from the agent, head for the reachable cell nearest to it (an
+    /// object, a flight's entrance). Off for the walk along a flight: its far end is often cut
+    /// off in the map of the floor being left, and walking on regardless is what gets it there.
+    pub approach_if_cut_off: bool,
     /// A disc to treat as obstacle (the stair entrance behind the agent).
     pub block: Option<(f32, f32, f32)>,
 }
@@ -264,9 +268,7 @@ impl Navigator {
                 &opts,
             )
             .is_ok();
-        // Object goals only: a flight's far end is often cut off in the map of the floor being
-        // left, and the robot walking on regardless is what gets it there.
-        if let (true, true, Some((r, c))) = (ok, goal.stop_at_goal, opts.stop_at) {
+        if let (true, true, Some((r, c))) = (ok, goal.approach_if_cut_off, opts.stop_at) {
             if !self.fmm.distance(r as isize, c as isize).is_finite() {
                 self.approach_nearest_reachable(map, goal, (r, c), &opts);
             }

@@ -100,11 +100,8 @@ fn an_object_goal_against_a_wall_is_approached_over_known_floor() {
     assert!(unknown > 100.0, "without it the far side wins: {unknown}");
 }
 
-/// Drives the discrete agent east from column 20 towards an object goal at the centre of a
-/// closed box (walls `half` cells from the goal at (row 50, column 80)): unreachable, so the
-/// agent heads for the reachable cell nearest to it. Returns the step it stopped at, if any,
-/// and its final x (metres).
-fn approach_closed_box(half: usize, params: NavParams) -> (Option<usize>, f32) {
+/// A closed box with walls `half` cells from its centre at (row 50, column 80).
+fn closed_box(half: usize) -> Vec<u8> {
     let mut obstacle = vec![0u8; N * N];
     let (lo, hi) = (80 - half, 80 + half);
     for i in lo..=hi {
@@ -115,9 +112,19 @@ fn approach_closed_box(half: usize, params: NavParams) -> (Option<usize>, f32) {
         obstacle[r * N + lo] = 1;
         obstacle[r * N + hi] = 1;
     }
+    obstacle
+}
+
+/// Drives the discrete agent east from column 20 towards a goal at the centre of a closed box
+/// (`closed_box`): unreachable, so the agent heads for the reachable cell nearest to it. An
+/// object goal (`stop_at_goal`) or a flight's entrance. Returns the step it stopped at, if any,
+/// and its final x (metres).
+fn approach_closed_box(half: usize, params: NavParams, stop_at_goal: bool) -> (Option<usize>, f32) {
+    let obstacle = closed_box(half);
     let map = common::open_map(&obstacle, N, N);
     let mut goal = common::goal_at(80.5 * 0.05, 50.5 * 0.05, 0.3);
-    goal.stop_at_goal = true;
+    goal.stop_at_goal = stop_at_goal;
+    goal.approach_if_cut_off = true;
     let mut nav = Navigator::new(params);
     let (mut x, y, mut yaw) = (20.5 * 0.05, 50.5 * 0.05, 0.0f32);
     for step in 0..80 {
@@ -138,23 +145,46 @@ fn approach_closed_box(half: usize, params: NavParams) -> (Option<usize>, f32) {
 /// success zone of any object there. The agent goes up to the west wall and does not STOP there.
 #[test]
 fn an_unreachable_goal_far_from_any_free_cell_is_approached_and_not_stopped_at() {
-    let (stopped, x) = approach_closed_box(24, NavParams::default());
+    let (stopped, x) = approach_closed_box(24, NavParams::default(), true);
     assert_eq!(stopped, None, "x = {x}");
     // Up to the box's west wall (column 56 = 2.8 m, less the inflation and the stop radius).
     assert!(x > 2.8 - 0.6, "x = {x}");
     assert!(x < 2.8, "x = {x}");
 }
 
+/// A flight's entrance cut off in the map (tuning 00038: placed where the flight's level end is
+/// walled in): the agent heads for the nearest reachable cell as it does for an object, and
+/// never STOPs there; without `approach_if_cut_off` it has no distance to follow and turns on
+/// the spot (there, for 200 steps, until the walk to the flight timed out).
+#[test]
+fn a_cut_off_stair_entrance_is_approached_not_turned_at() {
+    let (stopped, x) = approach_closed_box(24, NavParams::default(), false);
+    assert_eq!(stopped, None, "x = {x}");
+    assert!(x > 2.8 - 0.6 && x < 2.8, "x = {x}");
+    let obstacle = closed_box(24);
+    let map = common::open_map(&obstacle, N, N);
+    let goal = common::goal_at(80.5 * 0.05, 50.5 * 0.05, 0.3);
+    let out = Navigator::new(NavParams::default()).plan_discrete(
+        &map,
+        &goal,
+        20.5 * 0.05,
+        50.5 * 0.05,
+        0.0,
+    );
+    assert!(!out.decision.distance_cells.is_finite());
+    assert_ne!(out.action, Action::MoveForward);
+}
+
 /// Drives into a box `half` cells from the goal: with the defaults the agent STOPs at the west
 /// wall (x = `wall_x` m, less the inflation and the stop radius); with `short` (a smaller
 /// approach stop distance) it never does.
 fn stopped_at_the_west_wall_by_default_only(half: usize, wall_x: f32, short: f32) {
-    let (stopped, x) = approach_closed_box(half, NavParams::default());
+    let (stopped, x) = approach_closed_box(half, NavParams::default(), true);
     assert!(stopped.is_some(), "x = {x}");
     assert!(x > wall_x - 0.6 && x < wall_x, "x = {x}");
     let mut params = NavParams::default();
     params.discrete.approach_stop_cells = short;
-    let (stopped, x) = approach_closed_box(half, params);
+    let (stopped, x) = approach_closed_box(half, params, true);
     assert_eq!(stopped, None, "x = {x}");
 }
 
