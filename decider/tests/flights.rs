@@ -146,7 +146,7 @@ fn a_flight_seen_in_stripes_two_treads_apart_is_one_flight_going_down() {
         (9, 10),
     ];
     for (c0, c1) in stripes {
-        m.flight((20, 44), (c0, c1), |c| falls(c));
+        m.flight((20, 44), (c0, c1), &falls);
     }
     m.flight((20, 44), (70, 77), |_| 0.0);
     // The flight it came down by, beside it behind a wall, is told apart (it goes up from here),
