@@ -68,7 +68,8 @@ pub fn segment_clear(
 }
 
 /// The (row, col) cells under the segment from `from` to `to` (x, y in cells), sampled every
-/// quarter cell, the start cell left out.
+/// quarter cell, each once in a row (a cell spans up to four samples, and the footprint's test
+/// of one is a disc), the start cell left out.
 pub(crate) fn segment_cells(
     from: (f32, f32),
     to: (f32, f32),
@@ -77,6 +78,7 @@ pub(crate) fn segment_cells(
     let len = ((x1 - x0).powi(2) + (y1 - y0).powi(2)).sqrt();
     let steps = (len / 0.25).ceil().max(1.0) as usize;
     let start = (y0.floor() as isize, x0.floor() as isize);
+    let mut last = start;
     (1..=steps)
         .map(move |k| {
             let f = k as f32 / steps as f32;
@@ -85,7 +87,11 @@ pub(crate) fn segment_cells(
                 (x0 + f * (x1 - x0)).floor() as isize,
             )
         })
-        .filter(move |&cell| cell != start)
+        .filter(move |&cell| {
+            let new = cell != last && cell != start;
+            last = cell;
+            new
+        })
 }
 
 /// Discrete policy tunables (SemExp/L3MVN values as defaults).
