@@ -8,7 +8,7 @@
 //! seen from the stair room's door at step 60; the goal switched every 10 steps among frontiers
 //! and the robot never went in). The robot walks to the nearest such evidence instead and looks;
 //! a lead it reached, or could not get nearer, is not taken again (the frontiers ranked for
-//! stairs take over).
+//! stairs take over), but the foot guessed from its cells, once they show a slope, still is.
 
 use mfnp_shared::category;
 use mfnp_shared::msg::{stair_height_m, CH_TAG_STAIR_HEIGHT};
@@ -95,7 +95,7 @@ impl StairLeads {
             .map(|ch| w.plane(ch))
             .filter(|h| h.len() == plane.len());
         // Each cell with its height above this floor, where the map has one.
-        let free: Vec<(Point2, Option<f32>)> = plane
+        let seen: Vec<(Point2, Option<f32>)> = plane
             .iter()
             .enumerate()
             .filter(|&(_, &v)| v >= min_points)
@@ -103,24 +103,59 @@ impl StairLeads {
                 let h = heights.and_then(|h| stair_height_m(h[i]));
                 (w.world(i / w.cols, i % w.cols), h)
             })
-            .filter(|(p, _)| !found.iter().any(|f| near_flight(f, *p)) && !self.is_spent(floor, *p))
+            .filter(|(p, _)| !found.iter().any(|f| near_flight(f, *p)))
             .collect();
-        if free.len() < MIN_CELLS {
-            return None;
-        }
-        let mut order: Vec<(f32, Point2)> = free.iter().map(|(p, _)| (p.dist(agent), *p)).collect();
-        order.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let lead =
-            order.iter().take(TRIED).map(|o| o.1).find(|p| {
-                free.iter().filter(|(q, _)| q.dist(*p) < CLUSTER_M).count() >= MIN_CELLS
-            })?;
-        let lead = if self.feet {
-            self.foot_of(&free, lead, floor).unwrap_or(lead)
-        } else {
-            lead
-        };
+        let free: Vec<Point2> = seen
+            .iter()
+            .map(|c| c.0)
+            .filter(|p| !self.is_spent(floor, *p))
+            .collect();
+        let lead = self.nearest_cluster(&free, agent).map(|lead| {
+            if self.feet {
+                self.foot_of(&seen, lead, floor).unwrap_or(lead)
+            } else {
+                lead
+            }
+        });
+        // An upper part spent before may show its slope only now, from more of its cells: its
+        // foot is another place (val 00054: 27 cells 1.25-1.55 m up gave no slope and were spent
+        // at step 80; by step 139, 74 cells up to 2.3 m pointed 3.8 m along the corridor to the
+        // foot, and nothing walked there).
+        let lead = lead.or_else(|| self.foot_of_spent(&seen, floor, agent))?;
         self.held = Some((floor, lead, agent));
         Some(lead)
+    }
+
+    /// The stair cell nearest the agent with at least [`MIN_CELLS`] of `cells` around it.
+    fn nearest_cluster(&self, cells: &[Point2], agent: Point2) -> Option<Point2> {
+        if cells.len() < MIN_CELLS {
+            return None;
+        }
+        let mut order: Vec<(f32, Point2)> = cells.iter().map(|p| (p.dist(agent), *p)).collect();
+        order.sort_by(|a, b| a.0.total_cmp(&b.0));
+        order
+            .iter()
+            .take(TRIED)
+            .map(|o| o.1)
+            .find(|p| cells.iter().filter(|q| q.dist(*p) < CLUSTER_M).count() >= MIN_CELLS)
+    }
+
+    /// The guessed foot, nearest the agent and not spent, of the cells around a lead spent on
+    /// this floor.
+    fn foot_of_spent(
+        &self,
+        seen: &[(Point2, Option<f32>)],
+        floor: i32,
+        agent: Point2,
+    ) -> Option<Point2> {
+        if !self.feet {
+            return None;
+        }
+        self.spent
+            .iter()
+            .filter(|&&(f, _)| f == floor)
+            .filter_map(|&(_, s)| self.foot_of(seen, s, floor))
+            .min_by(|a, b| a.dist(agent).total_cmp(&b.dist(agent)))
     }
 
     fn is_spent(&self, floor: i32, p: Point2) -> bool {
@@ -130,13 +165,16 @@ impl StairLeads {
     }
 
     /// The guessed foot of the flight `lead` is the upper part of, unless already spent.
-    fn foot_of(&self, free: &[(Point2, Option<f32>)], lead: Point2, floor: i32) -> Option<Point2> {
-        let part: Option<Vec<(Point2, f32)>> = free
+    fn foot_of(&self, seen: &[(Point2, Option<f32>)], lead: Point2, floor: i32) -> Option<Point2> {
+        let part: Vec<(Point2, f32)> = seen
             .iter()
             .filter(|(q, _)| q.dist(lead) < FOOT_CLUSTER_M)
             .map(|&(q, h)| h.map(|h| (q, h)))
-            .collect();
-        let foot = super::stair_foot::foot_estimate(&part?)?;
+            .collect::<Option<_>>()?;
+        if part.len() < MIN_CELLS {
+            return None;
+        }
+        let foot = super::stair_foot::foot_estimate(&part)?;
         (!self.is_spent(floor, foot)).then_some(foot)
     }
 }
@@ -282,6 +320,52 @@ mod tests {
             .pick(&w, &[], 1, 0, AGENT)
             .expect("a lead");
         assert!(cell.x >= 4.0, "{cell:?}");
+    }
+
+    /// The cells of [`flight_top`] in columns `cols` only.
+    fn flight_top_columns(cols: std::ops::RangeInclusive<usize>) -> (Vec<u8>, Vec<u8>) {
+        let (mut cells, ids) = flight_top();
+        for r in 0..N {
+            for c in (0..N).filter(|c| !cols.contains(c)) {
+                cells[4 * N * N + r * N + c] = 0;
+                cells[5 * N * N + r * N + c] = 0;
+            }
+        }
+        (cells, ids)
+    }
+
+    #[test]
+    fn an_upper_part_spent_before_its_slope_showed_leads_to_its_foot_once_it_does() {
+        // First one column of the top (a line: no slope across it), walked to and spent.
+        let (c, ids) = flight_top_columns(90..=90);
+        let mut leads = StairLeads::new(true);
+        let line = leads
+            .pick(&window(&c, &ids), &[], 1, 0, AGENT)
+            .expect("a lead");
+        assert!(line.x >= 4.5, "the line itself: {line:?}");
+        assert_eq!(leads.review(0, line), Some(line));
+        // Then the whole top, every cell within the spent radius of the line: its foot.
+        let (c, ids) = flight_top();
+        let w = window(&c, &ids);
+        let foot = leads.pick(&w, &[], 1, 0, line).expect("the foot");
+        assert!(
+            (foot.x - 1.0).abs() < 0.15 && (foot.y - 3.5).abs() < 0.1,
+            "{foot:?}"
+        );
+        // The foot reached and spent: nothing is left to walk to.
+        assert_eq!(leads.review(0, foot), Some(foot));
+        assert_eq!(leads.pick(&w, &[], 1, 0, foot), None);
+        // Without feet the spent top is no lead at all.
+        let mut cells_only = StairLeads::new(false);
+        let line = cells_only.pick(
+            &window(&flight_top_columns(90..=90).0, &ids),
+            &[],
+            1,
+            0,
+            AGENT,
+        );
+        assert_eq!(cells_only.review(0, line.expect("a lead")), line);
+        assert_eq!(cells_only.pick(&w, &[], 1, 0, line.unwrap()), None);
     }
 
     #[test]
