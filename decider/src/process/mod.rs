@@ -10,6 +10,7 @@ pub mod policy;
 mod policy_config;
 mod stair_foot;
 mod stair_lead;
+mod stair_void;
 pub mod way;
 
 use std::time::Duration;

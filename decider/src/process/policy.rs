@@ -14,6 +14,7 @@ use super::map_features::{mapped_flights, region_among, surroundings, target_cel
 pub use super::policy_config::PolicyConfig;
 use super::policy_config::ENTRANCE_RADIUS_M;
 use super::stair_lead::StairLeads;
+use super::stair_void::void_behind;
 use super::way;
 use crate::candidates::{Candidate, CandidateSelector, LlmPick, Selection};
 use crate::inter_floor::{Direction, FloorGoal, FloorObservation, FloorState, InterFloor};
@@ -107,6 +108,10 @@ pub struct Policy {
     at_entrance: bool,
     traverse_goal: Option<Point2>,
     flight: Option<(Point2, Point2)>,
+    /// The flight being climbed, (foot, head), from the moment the robot is on it.
+    climbing: Option<(Point2, Point2)>,
+    /// Over the flight just climbed, kept off on the floor it leads to: (floor, point, radius).
+    void: Option<(i32, Point2, f32)>,
     /// Walking-surface heights of the floors visited this episode.
     visited_z: Vec<f32>,
     /// How long the last frontier candidate extraction took (for the profiler).
@@ -170,6 +175,8 @@ impl Policy {
             at_entrance: false,
             traverse_goal: None,
             flight: None,
+            climbing: None,
+            void: None,
             visited_z: Vec::new(),
             frontier_ns: None,
             look,
@@ -263,7 +270,7 @@ impl Policy {
                 point,
                 radius_m: self.cfg.object_radius_m,
                 stop_at_goal: true,
-                block: None,
+                block: self.void_on(inp.floor),
                 epoch: 0,
             };
             return self.finish(goal, events, vlm_check, llm_candidates);
@@ -502,7 +509,7 @@ impl Policy {
                 point: p,
                 radius_m: self.cfg.explore_radius_m,
                 stop_at_goal: false,
-                block: None,
+                block: self.void_on(inp.floor),
                 epoch: 0,
             },
             None => GoalOut::turn_in_place(inp.agent),
@@ -606,6 +613,26 @@ impl Policy {
     fn drain_floor_events(&mut self, events: &mut Vec<EventOut>) {
         use crate::inter_floor::EventKind as K;
         for ev in self.inter.drain_events() {
+            match ev.kind {
+                K::EnteredStairs {
+                    direction: Direction::Up,
+                } => {
+                    self.climbing = match self.inter.state() {
+                        FloorState::Climbing { region, .. } => {
+                            Some(self.flight.unwrap_or((region.entrance, region.far_end)))
+                        }
+                        _ => None,
+                    };
+                }
+                K::ArrivedNewFloor { to, .. } => {
+                    self.void = self
+                        .climbing
+                        .take()
+                        .and_then(|(foot, head)| void_behind(foot, head))
+                        .map(|(p, r)| (to, p, r));
+                }
+                _ => {}
+            }
             if let K::BlockEntrance {
                 floor,
                 point,
@@ -623,6 +650,11 @@ impl Policy {
                 format!("{:?}", ev.kind),
             ));
         }
+    }
+
+    /// The void over the flight climbed to `floor`, as a goal's block.
+    fn void_on(&self, floor: i32) -> Option<(Point2, f32)> {
+        self.void.filter(|v| v.0 == floor).map(|(_, p, r)| (p, r))
     }
 
     fn finish(
