@@ -559,9 +559,12 @@ impl Policy {
             inp.floor,
             res.candidates.iter().map(|c| w.world(c.row, c.col)),
         );
+        // A frontier over the flight just climbed is no place to go (the planner keeps off it).
+        let void = self.void_on(inp.floor);
         let cands: Vec<Candidate> = keep
             .into_iter()
             .map(|i| (i, &res.candidates[i]))
+            .filter(|(_, c)| void.is_none_or(|(p, r)| w.world(c.row, c.col).dist(p) >= r))
             .map(|(i, c)| {
                 let (objects, explored_fraction) = surroundings(
                     w,
@@ -630,6 +633,7 @@ impl Policy {
                         .take()
                         .and_then(|(foot, head)| void_behind(foot, head))
                         .map(|(p, r)| (to, p, r));
+                    tracing::debug!(step = ev.step, void = ?self.void, "kept off over the flight climbed");
                 }
                 _ => {}
             }

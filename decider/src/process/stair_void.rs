@@ -8,8 +8,11 @@
 
 use crate::Point2;
 
-/// Longest stretch of the flight kept off, metres (a disc this wide covers a stair lane).
-const REACH_M: f32 = 2.0;
+/// Longest stretch of the flight kept off, metres: a disc this wide spans a stair lane (about
+/// 1 m) and no more, for the way out of a landing can run beside the flight (a corridor along
+/// the stairwell). The top metre is what the robot stepped back onto; val gave the same results
+/// with 2 m.
+const REACH_M: f32 = 1.0;
 /// Shorter flights than this give no direction to go by.
 const MIN_LEN_M: f32 = 0.5;
 
@@ -37,19 +40,19 @@ mod tests {
 
     #[test]
     fn the_disc_ends_at_the_head_and_covers_the_flight_below_it() {
-        // A 4 m flight rising along +x: the disc spans the top 2 m, from x = 2 to the head.
+        // A 4 m flight rising along +x: the disc spans the top metre, up to the head.
         let (c, r) = void_behind(Point2::new(1.0, 0.8), Point2::new(5.0, 0.8)).unwrap();
         assert!(
-            (c.x - 4.0).abs() < 1e-5 && (c.y - 0.8).abs() < 1e-5,
+            (c.x - 4.5).abs() < 1e-5 && (c.y - 0.8).abs() < 1e-5,
             "{c:?}"
         );
-        assert!((r - 1.0).abs() < 1e-5);
-        // Not beyond the head, where the landing is.
+        assert!((r - 0.5).abs() < 1e-5);
+        // Not beyond the head, where the landing is, nor wider than a stair lane.
         assert!(c.x + r <= 5.0 + 1e-5);
         // A short flight: all of it, no further.
-        let (c, r) = void_behind(Point2::new(0.0, 0.0), Point2::new(0.0, -1.2)).unwrap();
+        let (c, r) = void_behind(Point2::new(0.0, 0.0), Point2::new(0.0, -0.8)).unwrap();
         assert!(
-            (c.y + 0.6).abs() < 1e-5 && (r - 0.6).abs() < 1e-5,
+            (c.y + 0.4).abs() < 1e-5 && (r - 0.4).abs() < 1e-5,
             "{c:?} {r}"
         );
     }
