@@ -617,9 +617,8 @@ impl Policy {
         use crate::inter_floor::EventKind as K;
         for ev in self.inter.drain_events() {
             match ev.kind {
-                K::EnteredStairs {
-                    direction: Direction::Up,
-                } => {
+                // Only the flight of this climb: a timed-out climb or a descent leaves none.
+                K::EnteredStairs { .. } | K::TimedOut { .. } => {
                     self.climbing = match self.inter.state() {
                         FloorState::Climbing { region, .. } => {
                             Some(self.flight.unwrap_or((region.entrance, region.far_end)))
