@@ -353,12 +353,7 @@ impl Policy {
             FloorGoal::StairFarEnd(p) => {
                 // Keep to the flight's axis as first mapped (the new floor's map knows little of
                 // it yet); past the far end while still on the stairs, keep walking along it.
-                let (e, f) = self.flight.unwrap_or(match self.inter.state() {
-                    FloorState::Climbing { region, .. } | FloorState::Descending { region, .. } => {
-                        (region.entrance, region.far_end)
-                    }
-                    _ => (inp.agent, p),
-                });
+                let (e, f) = self.walked_flight().unwrap_or((inp.agent, p));
                 let len = e.dist(f).max(1e-3);
                 let (ux, uy) = ((f.x - e.x) / len, (f.y - e.y) / len);
                 let mut goal_point = self.traverse_goal.unwrap_or(f);
@@ -619,12 +614,9 @@ impl Policy {
             match ev.kind {
                 // Only the flight of this climb: a timed-out climb or a descent leaves none.
                 K::EnteredStairs { .. } | K::TimedOut { .. } => {
-                    self.climbing = match self.inter.state() {
-                        FloorState::Climbing { region, .. } => {
-                            Some(self.flight.unwrap_or((region.entrance, region.far_end)))
-                        }
-                        _ => None,
-                    };
+                    self.climbing = matches!(self.inter.state(), FloorState::Climbing { .. })
+                        .then(|| self.walked_flight())
+                        .flatten();
                 }
                 K::ArrivedNewFloor { to, .. } => {
                     self.void = self
@@ -632,7 +624,8 @@ impl Policy {
                         .take()
                         .and_then(|(foot, head)| void_behind(foot, head))
                         .map(|(p, r)| (to, p, r));
-                    tracing::debug!(step = ev.step, void = ?self.void, "kept off over the flight climbed");
+                    let void = self.void;
+                    tracing::debug!(step = ev.step, ?void, "kept off over the flight climbed");
                 }
                 _ => {}
             }
@@ -653,6 +646,17 @@ impl Policy {
                 format!("{:?}", ev.kind),
             ));
         }
+    }
+
+    /// The flight being walked, (entrance, far end): its axis as mapped at the entrance, else
+    /// the one the floor change was started with.
+    fn walked_flight(&self) -> Option<(Point2, Point2)> {
+        self.flight.or(match self.inter.state() {
+            FloorState::Climbing { region, .. } | FloorState::Descending { region, .. } => {
+                Some((region.entrance, region.far_end))
+            }
+            _ => None,
+        })
     }
 
     /// The void over the flight climbed to `floor`, as a goal's block.
