@@ -8,7 +8,8 @@
 //! first one labelled) is a candidate. Its representative point is the component cell nearest
 //! to the component centroid, so it always lies on the frontier (a curved frontier's centroid
 //! may not). B = component size in cells, D = geodesic distance in metres from ONE fast
-//! marching solve from the agent over the inflated-obstacle traversible map (unknown = free).
+//! marching solve from the agent over the inflated-obstacle traversible map (unknown = free),
+//! going round the cells the planner keeps off when the caller gives them.
 
 use crate::fmm::{FastMarcher, SolveOptions, Sources};
 use crate::grid::{check_len, SizeError};
@@ -125,6 +126,18 @@ impl From<SizeError> for FrontierError {
     }
 }
 
+/// The maps frontier candidates are taken from, all row-major `rows` x `cols`.
+#[derive(Debug, Clone, Copy)]
+pub struct FrontierGrid<'a> {
+    pub obstacle: &'a [u8],
+    pub explored: &'a [u8],
+    /// Cells (value > 0) the planner keeps off, the stairs: distances go round them, as the
+    /// robot's own do, unless the agent stands on one (the planner then drops the layer too).
+    pub avoid: Option<&'a [u8]>,
+    pub rows: usize,
+    pub cols: usize,
+}
+
 /// Extract, filter and score frontier candidates. `agent` is the agent's (row, col).
 pub fn frontier_candidates(
     obstacle: &[u8],
@@ -135,7 +148,34 @@ pub fn frontier_candidates(
     params: &FrontierParams,
     s: &mut FrontierScratch,
 ) -> Result<FrontierResult, FrontierError> {
+    let grid = FrontierGrid {
+        obstacle,
+        explored,
+        avoid: None,
+        rows,
+        cols,
+    };
+    frontier_candidates_in(&grid, agent, params, s)
+}
+
+/// [`frontier_candidates`] with the planner's avoided cells taken into account.
+pub fn frontier_candidates_in(
+    grid: &FrontierGrid<'_>,
+    agent: (usize, usize),
+    params: &FrontierParams,
+    s: &mut FrontierScratch,
+) -> Result<FrontierResult, FrontierError> {
+    let FrontierGrid {
+        obstacle,
+        explored,
+        avoid,
+        rows,
+        cols,
+    } = *grid;
     check_len(rows, cols, &[obstacle.len(), explored.len()])?;
+    if let Some(a) = avoid {
+        check_len(rows, cols, &[a.len()])?;
+    }
     if agent.0 >= rows || agent.1 >= cols {
         return Err(FrontierError::AgentOutsideMap {
             row: agent.0,
@@ -182,6 +222,11 @@ pub fn frontier_candidates(
     // One distance field from the agent over the inflated map (unknown counts as free).
     for (t, &b) in s.traversible.iter_mut().zip(&s.blocked) {
         *t = (b == 0) as u8;
+    }
+    if let Some(a) = avoid.filter(|a| a[agent.0 * cols + agent.1] == 0) {
+        for (t, &v) in s.traversible.iter_mut().zip(a) {
+            *t &= (v == 0) as u8;
+        }
     }
     // The agent may stand inside the inflation band (after a slide, or on arriving on a new
     // floor): free a square as wide as the band so the front can leave it.

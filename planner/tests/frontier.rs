@@ -243,3 +243,65 @@ fn hole_filling_matches_a_plain_labelling() {
         assert_eq!(res.filled_holes, want, "density {density}%");
     }
 }
+
+/// The hand map with a band of avoided cells (stairs) across rows 10..=29 at columns 14..=15:
+/// the left part of the room is reached only over it.
+fn avoid_band() -> Vec<u8> {
+    let mut avoid = vec![0u8; N * N];
+    for r in 0..N {
+        for c in 14..=15 {
+            avoid[r * N + c] = 9;
+        }
+    }
+    avoid
+}
+
+#[test]
+fn frontiers_reached_only_over_avoided_cells_are_unreachable() {
+    use mfnp_planner::frontier::{frontier_candidates_in, FrontierGrid};
+    let (obstacle, explored) = hand_map();
+    let avoid = avoid_band();
+    let params = FrontierParams {
+        obstacle_radius: 1,
+        min_size: 3,
+        ..Default::default()
+    };
+    let mut s = FrontierScratch::default();
+    let grid = |avoid| FrontierGrid {
+        obstacle: &obstacle,
+        explored: &explored,
+        avoid,
+        rows: N,
+        cols: N,
+    };
+    let left_of_band = |r: &mfnp_planner::frontier::FrontierResult| {
+        r.candidates.iter().filter(|c| c.col < 14).count()
+    };
+    let free = frontier_candidates_in(&grid(None), (20, 20), &params, &mut s).unwrap();
+    let kept_off = frontier_candidates_in(&grid(Some(&avoid)), (20, 20), &params, &mut s).unwrap();
+    assert!(
+        left_of_band(&free) > 0,
+        "without the layer the left edge is a candidate"
+    );
+    assert_eq!(
+        left_of_band(&kept_off),
+        0,
+        "over the band: {:?}",
+        kept_off.candidates
+    );
+    // Components crossing the band are represented by a member on the agent's side.
+    assert!(
+        !kept_off.candidates.is_empty(),
+        "the right part's frontiers stay"
+    );
+    assert!(kept_off
+        .candidates
+        .iter()
+        .all(|c| c.col > 15 && c.distance_m.is_finite()));
+    // Standing on the band (a climb that timed out), the planner drops the layer: so do we.
+    let on_band = frontier_candidates_in(&grid(Some(&avoid)), (20, 14), &params, &mut s).unwrap();
+    assert!(left_of_band(&on_band) > 0);
+    // A layer of the wrong size is an error, not a panic.
+    let short = grid(Some(&avoid[..N]));
+    assert!(frontier_candidates_in(&short, (20, 20), &params, &mut s).is_err());
+}
