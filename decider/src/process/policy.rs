@@ -386,6 +386,8 @@ impl Policy {
 
         // 3. A turn on the spot first, so the first frontiers are picked from all around.
         if self.look.update(inp.agent_yaw) {
+            // Turning on the spot by choice: the goal held before is not judged by this window.
+            self.spent.hold(inp.floor, None, inp.agent);
             let goal = GoalOut::turn_in_place(inp.agent);
             return self.finish(goal, events, vlm_check, llm_candidates);
         }
