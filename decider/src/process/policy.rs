@@ -3,7 +3,7 @@
 //! answers come in through [`Policy::set_llm_floor_p`], [`Policy::set_llm_pick`] and
 //! [`Policy::vlm_answer`] whenever they arrive; the policy never waits for them.
 
-use mfnp_planner::frontier::{frontier_candidates, FrontierScratch};
+use mfnp_planner::frontier::{frontier_candidates_in, FrontierGrid, FrontierScratch};
 use mfnp_shared::category;
 use mfnp_shared::msg::{
     EventKind, MapSummary, GOAL_EXPLORE, GOAL_NONE, GOAL_OBJECT, GOAL_STAIRS_ENTRY,
@@ -523,15 +523,19 @@ impl Policy {
         let agent = w.cell(inp.agent)?;
         let started = std::time::Instant::now();
         let span = tracing::debug_span!("frontier_candidates", step = inp.step).entered();
-        let res = frontier_candidates(
-            w.plane(0),
-            w.plane(1),
-            w.rows,
-            w.cols,
-            agent,
-            &self.cfg.frontier,
-            &mut self.scratch,
-        );
+        // The planner keeps off the stairs; a frontier only reached over them is out of reach.
+        // Not while stairs are sought: the way onto a flight is found by the frontiers beside it.
+        let grid = FrontierGrid {
+            obstacle: w.plane(0),
+            explored: w.plane(1),
+            avoid: w
+                .channel_of(category::STAIRS)
+                .filter(|_| !self.seek_stairs)
+                .map(|ch| w.plane(ch)),
+            rows: w.rows,
+            cols: w.cols,
+        };
+        let res = frontier_candidates_in(&grid, agent, &self.cfg.frontier, &mut self.scratch);
         drop(span);
         self.frontier_ns = Some(started.elapsed().as_nanos() as u64);
         let res = match res {
