@@ -7,22 +7,22 @@ use mfnp_planner::frontier::{frontier_candidates_in, FrontierGrid, FrontierScrat
 use mfnp_shared::category;
 use mfnp_shared::msg::{
     EventKind, MapSummary, GOAL_EXPLORE, GOAL_NONE, GOAL_OBJECT, GOAL_STAIRS_ENTRY,
-    GOAL_STAIRS_TRAVERSE,
 };
 
 use super::map_features::{mapped_flights, region_among, surroundings, target_cells, MapWindow};
 pub use super::policy_config::PolicyConfig;
 use super::policy_config::ENTRANCE_RADIUS_M;
 use super::stair_lead::StairLeads;
-use super::stair_void::void_behind;
 use super::way;
 use crate::candidates::{Candidate, CandidateSelector, LlmPick, Selection};
-use crate::inter_floor::{Direction, FloorGoal, FloorObservation, FloorState, InterFloor};
+use crate::inter_floor::{Direction, FloorObservation, FloorState, InterFloor};
 use crate::look_around::LookAround;
 use crate::spent::SpentGoals;
 use crate::stair_policy::{CategorySet, Gate, PSource, StairInputs};
 use crate::target::{TargetDetector, TargetEvent, TargetEvidence, TargetState};
 use crate::Point2;
+
+mod floor_change;
 
 pub struct StepInput<'a> {
     pub episode_id: u32,
@@ -121,9 +121,6 @@ pub struct Policy {
     /// Camera tilt for the goals, whole tilts: down while the way wanted is down.
     tilt: i8,
 }
-
-/// A flight mapped now is the one being walked to if its entrance moved less than this.
-const REFINE_WITHIN_M: f32 = 1.5;
 
 /// The object categories the mapper has seen on the current floor.
 pub fn seen_on_floor(summary: &MapSummary) -> CategorySet {
@@ -319,69 +316,8 @@ impl Policy {
             inp.floor,
             way,
         );
-        match floor_goal {
-            FloorGoal::StairEntrance(mut p) => {
-                // The entrance as mapped now (it was chosen with part of the flight seen).
-                if let Some(r) = region.filter(|_| !self.at_entrance) {
-                    if self.inter.refine_region(r, REFINE_WITHIN_M) {
-                        p = r.entrance;
-                    }
-                }
-                // At the flight's entrance (its foot going up, its head going down): walk along
-                // it (the state machine follows once the robot reports being on the stairs).
-                if p.dist(inp.agent) < self.cfg.entrance_reached_m {
-                    self.at_entrance = true;
-                }
-                if self.at_entrance && region.is_some() {
-                    // At the entrance the map shows the most of the flight: keep its axis.
-                    self.flight = region.map(|r| (r.entrance, r.far_end));
-                }
-                let (kind, point) = match (self.at_entrance, region) {
-                    (true, Some(r)) => (GOAL_STAIRS_TRAVERSE, r.far_end),
-                    _ => (GOAL_STAIRS_ENTRY, p),
-                };
-                let goal = GoalOut {
-                    kind,
-                    point,
-                    radius_m: ENTRANCE_RADIUS_M,
-                    stop_at_goal: false,
-                    block: None,
-                    epoch: 0,
-                };
-                return self.finish(goal, events, vlm_check, llm_candidates);
-            }
-            FloorGoal::StairFarEnd(p) => {
-                // Keep to the flight's axis as first mapped (the new floor's map knows little of
-                // it yet); past the far end while still on the stairs, keep walking along it.
-                let (e, f) = self.walked_flight().unwrap_or((inp.agent, p));
-                let len = e.dist(f).max(1e-3);
-                let (ux, uy) = ((f.x - e.x) / len, (f.y - e.y) / len);
-                let mut goal_point = self.traverse_goal.unwrap_or(f);
-                if inp.on_stairs && goal_point.dist(inp.agent) < 0.6 {
-                    goal_point = Point2::new(goal_point.x + ux * 0.5, goal_point.y + uy * 0.5);
-                }
-                self.traverse_goal = Some(goal_point);
-                let goal = GoalOut {
-                    kind: GOAL_STAIRS_TRAVERSE,
-                    point: goal_point,
-                    radius_m: 0.3,
-                    stop_at_goal: false,
-                    // Only in the map of the floor it is on: where a flight ends on the floor
-                    // above can be right over the entrance below (an entry end told wrong).
-                    block: self
-                        .block
-                        .filter(|b| b.0 == inp.floor)
-                        .map(|(_, p, r)| (p, r)),
-                    epoch: 0,
-                };
-                return self.finish(goal, events, vlm_check, llm_candidates);
-            }
-            FloorGoal::Explore => {
-                self.block = None;
-                self.at_entrance = false;
-                self.traverse_goal = None;
-                self.flight = None;
-            }
+        if let Some(goal) = self.floor_change_goal(floor_goal, region, inp) {
+            return self.finish(goal, events, vlm_check, llm_candidates);
         }
 
         // 3. A turn on the spot first, so the first frontiers are picked from all around.
@@ -612,62 +548,6 @@ impl Policy {
             // the next best, not to stop exploring, so take the best by score.
             Selection::None => best_by_score,
         }
-    }
-
-    fn drain_floor_events(&mut self, events: &mut Vec<EventOut>) {
-        use crate::inter_floor::EventKind as K;
-        for ev in self.inter.drain_events() {
-            match ev.kind {
-                // Only the flight of this climb: a timed-out climb or a descent leaves none.
-                K::EnteredStairs { .. } | K::TimedOut { .. } => {
-                    self.climbing = matches!(self.inter.state(), FloorState::Climbing { .. })
-                        .then(|| self.walked_flight())
-                        .flatten();
-                }
-                K::ArrivedNewFloor { to, .. } => {
-                    self.void = self
-                        .climbing
-                        .take()
-                        .and_then(|(foot, head)| void_behind(foot, head))
-                        .map(|(p, r)| (to, p, r));
-                    let void = self.void;
-                    tracing::debug!(step = ev.step, ?void, "kept off over the flight climbed");
-                }
-                _ => {}
-            }
-            if let K::BlockEntrance {
-                floor,
-                point,
-                radius_m,
-            } = ev.kind
-            {
-                self.block = Some((floor, point, radius_m));
-            }
-            if matches!(ev.kind, K::ResumedExploring) && self.cfg.look_on_new_floor {
-                self.look.start();
-            }
-            events.push(event(
-                EventKind::InterFloorTransition,
-                &[ev.step as f32],
-                format!("{:?}", ev.kind),
-            ));
-        }
-    }
-
-    /// The flight being walked, (entrance, far end): its axis as mapped at the entrance, else
-    /// the one the floor change was started with.
-    fn walked_flight(&self) -> Option<(Point2, Point2)> {
-        self.flight.or(match self.inter.state() {
-            FloorState::Climbing { region, .. } | FloorState::Descending { region, .. } => {
-                Some((region.entrance, region.far_end))
-            }
-            _ => None,
-        })
-    }
-
-    /// The void over the flight climbed to `floor`, as a goal's block.
-    fn void_on(&self, floor: i32) -> Option<(Point2, f32)> {
-        self.void.filter(|v| v.0 == floor).map(|(_, p, r)| (p, r))
     }
 
     fn finish(
