@@ -261,7 +261,14 @@ impl Policy {
                 )),
             }
         }
-        if let TargetState::Confirmed { point, .. } = self.detector.state() {
+        // On a flight, the flight is finished first: off the stairs the planner keeps off them,
+        // and the new floor's map barely starts at the flight's end (val 00162: a sofa seen from
+        // the flight down, 150 steps turning on it until the descent timed out).
+        let on_flight = matches!(
+            self.inter.state(),
+            FloorState::Climbing { .. } | FloorState::Descending { .. }
+        );
+        if let (TargetState::Confirmed { point, .. }, false) = (self.detector.state(), on_flight) {
             let goal = GoalOut {
                 kind: GOAL_OBJECT,
                 point,
