@@ -128,6 +128,11 @@ pub enum EventKind {
     },
     /// `request_floor_change` refused (already changing floor, or cool-down).
     Refused,
+    /// The entrance chosen was reached with no way onto the flight there; the flight as mapped
+    /// now is walked to at its own entrance instead.
+    Redirected {
+        entrance: Point2,
+    },
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -168,6 +173,8 @@ pub struct InterFloor {
     /// The entrance of the floor change under way as first chosen.
     chosen_entrance: Option<Point2>,
     approach: Option<Approach>,
+    /// The floor change under way was redirected once (never again: two flights could trade).
+    redirected: bool,
 }
 
 impl InterFloor {
@@ -180,6 +187,7 @@ impl InterFloor {
             events: Vec::new(),
             chosen_entrance: None,
             approach: None,
+            redirected: false,
         }
     }
 
@@ -227,6 +235,36 @@ impl InterFloor {
         true
     }
 
+    /// The flight as mapped now, when the entrance chosen was reached and a refinement was
+    /// refused: a flight first seen as a few cells at its far end is read as entered there, and
+    /// once more of it is seen its entrance is at the other end, metres away (val 00298: 170
+    /// steps turning beside the stairwell's deep end until the walk timed out). Same direction,
+    /// not on the flight yet, once per floor change. Returns whether it did.
+    pub fn redirect_region(&mut self, step: u32, region: StairRegion) -> bool {
+        let FloorState::GoingToStairs {
+            region: ref mut current,
+            ..
+        } = self.state
+        else {
+            return false;
+        };
+        let finite = region.entrance.is_finite() && region.far_end.is_finite();
+        if self.redirected || !finite || region.direction != current.direction {
+            return false;
+        }
+        *current = region;
+        self.chosen_entrance = Some(region.entrance);
+        self.approach = None;
+        self.redirected = true;
+        self.emit(
+            step,
+            EventKind::Redirected {
+                entrance: region.entrance,
+            },
+        );
+        true
+    }
+
     /// The stair policy decided to change floor using `region`. Returns false (and emits
     /// `Refused`) when not exploring, in a cool-down, or the region is not finite.
     pub fn request_floor_change(&mut self, step: u32, floor: i32, region: StairRegion) -> bool {
@@ -242,6 +280,7 @@ impl InterFloor {
         };
         self.chosen_entrance = Some(region.entrance);
         self.approach = None;
+        self.redirected = false;
         self.emit(
             step,
             EventKind::Started {

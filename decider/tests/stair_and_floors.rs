@@ -412,3 +412,49 @@ fn the_entrance_follows_the_same_flight_as_mapped_but_not_another() {
     m.update(obs(210, 1, true));
     assert!(!m.refine_region(moved(4.1), 1.5));
 }
+
+#[test]
+fn a_flight_reread_with_its_entrance_at_the_other_end_is_redirected_to_once() {
+    let mut m = InterFloor::new(InterFloorConfig::default());
+    let reread = |x: f32| StairRegion {
+        entrance: Point2::new(x, 0.0),
+        far_end: Point2::new(4.5, 0.0),
+        ..region(Direction::Down)
+    };
+    // Not changing floor: nothing to redirect.
+    assert!(!m.redirect_region(199, reread(9.0)));
+    assert!(m.request_floor_change(200, 1, region(Direction::Down)));
+    // Entrance 5 m away from the one chosen: not a refinement, but a redirect.
+    assert!(!m.refine_region(reread(9.0), 1.5));
+    let up = StairRegion {
+        entrance: Point2::new(9.0, 0.0),
+        ..region(Direction::Up)
+    };
+    assert!(
+        !m.redirect_region(230, up),
+        "never to a flight the other way"
+    );
+    assert!(m.redirect_region(230, reread(9.0)));
+    assert_eq!(
+        kinds(&mut m).last(),
+        Some(&(
+            230,
+            EventKind::Redirected {
+                entrance: Point2::new(9.0, 0.0)
+            }
+        ))
+    );
+    assert_eq!(
+        m.update(obs(231, 1, false)),
+        FloorGoal::StairEntrance(Point2::new(9.0, 0.0))
+    );
+    // Small refinements now follow the new entrance; a second redirect is refused.
+    assert!(m.refine_region(reread(9.5), 1.5));
+    assert!(!m.redirect_region(240, reread(4.0)));
+    // A new floor change may be redirected again.
+    m.update(obs(250, 1, true));
+    m.update(obs(260, 0, false));
+    m.update(obs(261, 0, false));
+    assert!(m.request_floor_change(400, 0, region(Direction::Down)));
+    assert!(m.redirect_region(401, reread(9.0)));
+}

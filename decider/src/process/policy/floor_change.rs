@@ -26,7 +26,12 @@ impl Policy {
             FloorGoal::StairEntrance(mut p) => {
                 // The entrance as mapped now (it was chosen with part of the flight seen).
                 if let Some(r) = region.filter(|_| !self.at_entrance) {
-                    if self.inter.refine_region(r, REFINE_WITHIN_M) {
+                    let reach = self.cfg.entrance_reached_m;
+                    if self.inter.refine_region(r, REFINE_WITHIN_M)
+                        || (p.dist(inp.agent) < reach
+                            && r.entrance.dist(inp.agent) >= reach
+                            && self.inter.redirect_region(inp.step, r))
+                    {
                         p = r.entrance;
                     }
                 }
