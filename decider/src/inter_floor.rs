@@ -265,6 +265,15 @@ impl InterFloor {
         true
     }
 
+    /// Give up the walk to a flight now (the policy found it leads nowhere): as a timeout, with
+    /// its cool-down. Only before the robot is on the flight. Returns whether it did.
+    pub fn abandon(&mut self, step: u32) -> bool {
+        let FloorState::GoingToStairs { since, .. } = self.state else {
+            return false;
+        };
+        self.timed_out(step, since, 0)
+    }
+
     /// The stair policy decided to change floor using `region`. Returns false (and emits
     /// `Refused`) when not exploring, in a cool-down, or the region is not finite.
     pub fn request_floor_change(&mut self, step: u32, floor: i32, region: StairRegion) -> bool {

@@ -458,3 +458,31 @@ fn a_flight_reread_with_its_entrance_at_the_other_end_is_redirected_to_once() {
     assert!(m.request_floor_change(400, 0, region(Direction::Down)));
     assert!(m.redirect_region(401, reread(9.0)));
 }
+
+#[test]
+fn a_walk_given_up_by_the_policy_cools_down_as_a_timeout() {
+    let cfg = InterFloorConfig {
+        cooldown_steps: 30,
+        ..Default::default()
+    };
+    let mut m = InterFloor::new(cfg);
+    assert!(!m.abandon(90), "nothing to give up");
+    assert!(m.request_floor_change(100, 0, region(Direction::Down)));
+    assert!(m.abandon(140));
+    assert_eq!(m.state(), FloorState::Exploring);
+    assert_eq!(
+        kinds(&mut m).last(),
+        Some(&(
+            140,
+            EventKind::TimedOut {
+                elapsed: 40,
+                cooldown_until: 170
+            }
+        ))
+    );
+    assert!(!m.stair_policy_enabled(169) && m.stair_policy_enabled(170));
+    // On the flight the walk is over: the climb or descent is not given up this way.
+    assert!(m.request_floor_change(200, 0, region(Direction::Down)));
+    m.update(obs(210, 0, true));
+    assert!(!m.abandon(220));
+}

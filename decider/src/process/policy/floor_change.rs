@@ -48,6 +48,18 @@ impl Policy {
                     (true, Some(r)) => (GOAL_STAIRS_TRAVERSE, r.far_end),
                     _ => (GOAL_STAIRS_ENTRY, p),
                 };
+                // The far end as mapped now within reach, and still not on the stairs: this
+                // reading of the flight leads nowhere (val 00196: 140 steps turning beside it
+                // until the walk timed out). Give the change up now, as a timeout would.
+                if kind == GOAL_STAIRS_TRAVERSE
+                    && !inp.on_stairs
+                    && point.dist(inp.agent) < self.cfg.entrance_reached_m
+                    && self.inter.abandon(inp.step)
+                {
+                    tracing::debug!(step = inp.step, far_end = ?point, "flight's far end reached off the stairs");
+                    self.clear_floor_change();
+                    return None;
+                }
                 let goal = GoalOut {
                     kind,
                     point,
@@ -84,14 +96,17 @@ impl Policy {
                 };
                 return Some(goal);
             }
-            FloorGoal::Explore => {
-                self.block = None;
-                self.at_entrance = false;
-                self.traverse_goal = None;
-                self.flight = None;
-            }
+            FloorGoal::Explore => self.clear_floor_change(),
         }
         None
+    }
+
+    /// Forget the floor change's walk (exploring again).
+    fn clear_floor_change(&mut self) {
+        self.block = None;
+        self.at_entrance = false;
+        self.traverse_goal = None;
+        self.flight = None;
     }
 
     pub(super) fn drain_floor_events(&mut self, events: &mut Vec<EventOut>) {
