@@ -215,24 +215,30 @@ impl InterFloor {
     /// entered it yet. The flight was chosen when part of it was seen; the closer
     /// the robot gets, the better the map knows where its entry end is. Returns whether it did.
     pub fn refine_region(&mut self, region: StairRegion, same_within_m: f32) -> bool {
+        let near_chosen = self
+            .chosen_entrance
+            .is_some_and(|e| region.entrance.dist(e) <= same_within_m);
+        match self.walked_region(&region) {
+            Some(current) if near_chosen => {
+                *current = region;
+                true
+            }
+            _ => false,
+        }
+    }
+
+    /// The region of the walk to a flight under way, if `region` (finite) could replace it:
+    /// the same direction, the robot not on the flight yet.
+    fn walked_region(&mut self, region: &StairRegion) -> Option<&mut StairRegion> {
         let FloorState::GoingToStairs {
             region: ref mut current,
             ..
         } = self.state
         else {
-            return false;
+            return None;
         };
         let finite = region.entrance.is_finite() && region.far_end.is_finite();
-        if !finite
-            || region.direction != current.direction
-            || self
-                .chosen_entrance
-                .is_none_or(|e| region.entrance.dist(e) > same_within_m)
-        {
-            return false;
-        }
-        *current = region;
-        true
+        (finite && region.direction == current.direction).then_some(current)
     }
 
     /// The flight as mapped now, when the entrance chosen was reached and a refinement was
@@ -241,17 +247,12 @@ impl InterFloor {
     /// steps turning beside the stairwell's deep end until the walk timed out). Same direction,
     /// not on the flight yet, once per floor change. Returns whether it did.
     pub fn redirect_region(&mut self, step: u32, region: StairRegion) -> bool {
-        let FloorState::GoingToStairs {
-            region: ref mut current,
-            ..
-        } = self.state
-        else {
-            return false;
-        };
-        let finite = region.entrance.is_finite() && region.far_end.is_finite();
-        if self.redirected || !finite || region.direction != current.direction {
+        if self.redirected {
             return false;
         }
+        let Some(current) = self.walked_region(&region) else {
+            return false;
+        };
         *current = region;
         self.chosen_entrance = Some(region.entrance);
         self.approach = None;
