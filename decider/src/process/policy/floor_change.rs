@@ -24,9 +24,9 @@ impl Policy {
     ) -> Option<GoalOut> {
         match floor_goal {
             FloorGoal::StairEntrance(mut p) => {
+                let reach = self.cfg.entrance_reached_m;
                 // The entrance as mapped now (it was chosen with part of the flight seen).
                 if let Some(r) = region.filter(|_| !self.at_entrance) {
-                    let reach = self.cfg.entrance_reached_m;
                     if self.inter.refine_region(r, REFINE_WITHIN_M)
                         || (p.dist(inp.agent) < reach
                             && r.entrance.dist(inp.agent) >= reach
@@ -37,7 +37,7 @@ impl Policy {
                 }
                 // At the flight's entrance (its foot going up, its head going down): walk along
                 // it (the state machine follows once the robot reports being on the stairs).
-                if p.dist(inp.agent) < self.cfg.entrance_reached_m {
+                if p.dist(inp.agent) < reach {
                     self.at_entrance = true;
                 }
                 if self.at_entrance && region.is_some() {
@@ -53,7 +53,7 @@ impl Policy {
                 // until the walk timed out). Give the change up now, as a timeout would.
                 if kind == GOAL_STAIRS_TRAVERSE
                     && !inp.on_stairs
-                    && point.dist(inp.agent) < self.cfg.entrance_reached_m
+                    && point.dist(inp.agent) < reach
                     && self.inter.abandon(inp.step)
                 {
                     tracing::debug!(step = inp.step, far_end = ?point, "flight's far end reached off the stairs");
@@ -128,18 +128,13 @@ impl Policy {
                     let void = self.void;
                     tracing::debug!(step = ev.step, ?void, "kept off over the flight climbed");
                 }
+                K::BlockEntrance {
+                    floor,
+                    point,
+                    radius_m,
+                } => self.block = Some((floor, point, radius_m)),
+                K::ResumedExploring if self.cfg.look_on_new_floor => self.look.start(),
                 _ => {}
-            }
-            if let K::BlockEntrance {
-                floor,
-                point,
-                radius_m,
-            } = ev.kind
-            {
-                self.block = Some((floor, point, radius_m));
-            }
-            if matches!(ev.kind, K::ResumedExploring) && self.cfg.look_on_new_floor {
-                self.look.start();
             }
             events.push(event(
                 EventKind::InterFloorTransition,
