@@ -1,5 +1,6 @@
-//! Target detection: map evidence (enough cells in the target channel, not "any cell > 0"),
-//! double-checked by the VLM with `C = beta*P_seg + (1-beta)*P_vlm >= threshold`.
+//! Target detection: map evidence (enough cells in the target channel, each labelled the target
+//! consistently over the frames that labelled it, not "any cell > 0"), double-checked by the
+//! VLM with `C = beta*P_seg + (1-beta)*P_vlm >= threshold`.
 //! A rejected detection's location is remembered so it does not retrigger; once confirmed the
 //! goal stays (whether it was reached is the planner's call) unless the robot stops getting
 //! nearer to it: an object with nowhere to stand beside it (a plant boxed in by furniture) is
@@ -55,7 +56,9 @@ pub struct TargetEvidence {
     pub cells: u32,
     /// Blob centroid (or nearest cell), world frame.
     pub point: Point2,
-    /// Segmentation confidence of the target pixels in [0, 1] (ground-truth segmentation: 1).
+    /// Segmentation confidence in [0, 1]: the share of the cells' labelled frames that gave
+    /// them the target class (ground-truth segmentation: 1, but for cells shared with another
+    /// object).
     pub p_seg: f32,
 }
 

@@ -40,9 +40,9 @@ impl FloorMap {
             explored_cells: 0,
             evidence_cells: vec![
                 0;
-                channels
-                    - crate::channels::FIRST_OBJECT
-                    - crate::channels::NON_EVIDENCE_TAIL
+                channels.saturating_sub(
+                    crate::channels::FIRST_OBJECT + crate::channels::NON_EVIDENCE_TAIL
+                )
             ],
             stairs_box: CellBox::EMPTY,
             stairs_region: None,

@@ -2,7 +2,8 @@
 //!
 //! One [`Mapper`] keeps one full map per floor (default 960 x 960 cells of 5 cm, the start at the
 //! centre) with the channel layout of [`channels`] (obstacle, explored, current and past
-//! position, one channel per object category, stairs last; u8 cells). Each
+//! position, one channel per object category counting the frames that labelled each cell, stairs,
+//! object frames and stair height; u8 cells). Each
 //! [`Mapper::update`] projects a depth + category + confidence frame straight into the world-fixed
 //! grid of the current floor (no egocentric canvas, no resampling), carves explored space along
 //! the rays, tracks the floor from the pose height with hysteresis and refreshes a
@@ -17,6 +18,7 @@ pub mod bench;
 mod carve;
 pub mod channels;
 pub mod floor;
+mod frame_marks;
 pub mod mapper;
 pub mod params;
 pub mod persist;

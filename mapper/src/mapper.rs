@@ -4,6 +4,7 @@ use crate::agent::{clear_agent, mark_agent, near_stairs};
 use crate::carve::carve;
 use crate::channels::{self, CategoryLut, ChannelInfo};
 use crate::floor::{FloorDecision, FloorMap, FloorTracker};
+use crate::frame_marks::{FrameMarks, ObjectPlanes};
 use crate::params::MapParams;
 use crate::project::{project, BearingBins, PassConfig, PassOutput, PixelCounts, RowScratch};
 use crate::projector::{FrameFactors, Projector};
@@ -87,6 +88,7 @@ pub struct Mapper {
     bins: BearingBins,
     row: RowScratch,
     crossed: Vec<u32>,
+    marks: FrameMarks,
     stair_scratch: StairScratch,
     growth: Growth,
     /// The episode step of the next update, when the caller knows it (see `set_step`).
@@ -122,6 +124,7 @@ impl Mapper {
             growth: Growth::new(params.growth_window),
             step: None,
             crossed: vec![0; params.categories.len() + 1],
+            marks: FrameMarks::new(),
             channels,
             lut,
             origin: None,
@@ -274,8 +277,11 @@ impl Mapper {
         let nn = n * n;
         let (obstacle, rest) = floor.data.split_at_mut(nn);
         let (explored, rest) = rest.split_at_mut(nn);
-        let semantic_len = rest.len() - 3 * nn;
-        let (semantic, stair_height) = rest[2 * nn..].split_at_mut(semantic_len);
+        // current, past | objects, stairs | object frames | stair height
+        let semantic_len = rest.len() - (2 + channels::NON_EVIDENCE_TAIL) * nn;
+        let (semantic, rest) = rest[2 * nn..].split_at_mut(semantic_len);
+        let (object_frames, stair_height) = rest.split_at_mut(nn);
+        self.marks.resize(nn);
         self.bins.reset();
         self.crossed.fill(0);
         // Mid-climb (a provisional floor follows the agent's ground) the landing ahead is a
@@ -313,6 +319,7 @@ impl Mapper {
             semantic,
             stair_height,
             crossed: &mut self.crossed,
+            marks: &mut self.marks,
             stairs_box: &mut floor.stairs_box,
             bins: &mut self.bins,
             near_stair_top: 0,
@@ -325,6 +332,13 @@ impl Mapper {
             &mut self.row,
             &mut out,
         );
+        let objects_len = p.categories.len() * nn;
+        out.marks.apply(&mut ObjectPlanes {
+            objects: &mut out.semantic[..objects_len],
+            frames: object_frames,
+            crossed: out.crossed,
+            min_frames: p.evidence_min_frames,
+        });
         if let Some(h) = mfnp_shared::msg::stair_height_m(out.near_stair_top) {
             let top = floor.height_m + h;
             self.near_stair_top_z = Some(self.near_stair_top_z.map_or(top, |t| t.max(top)));

@@ -38,9 +38,12 @@ pub struct MapParams {
     /// Per-pixel confidence (0..255) needed for a pixel to add object/stair evidence
     /// (reference `sem_pred_prob_thr` 0.9 -> 230).
     pub min_confidence: u8,
-    /// Points needed before a semantic/stair cell counts in the summary (reference
+    /// Points needed before a stair cell counts in the summary (reference
     /// `cat_pred_threshold` 5). The map itself keeps the raw counts.
     pub evidence_min_points: u8,
+    /// Frames that must label an object cell before it counts in the summary. One frame puts
+    /// far more than the reference's 5 points in a cell, so 1 is its equivalent.
+    pub evidence_min_frames: u8,
     /// Agent mark half-size: a (2r+1)^2 block (reference: 5x5 -> r = 2).
     pub agent_mark_radius_cells: usize,
     /// If true, max-range returns carve explored space up to the max depth along their ray
@@ -76,6 +79,7 @@ impl Default for MapParams {
             stairs_max_h_m: 3.0,
             min_confidence: 230,
             evidence_min_points: 5,
+            evidence_min_frames: 1,
             agent_mark_radius_cells: 2,
             max_range_carves: false,
             categories: (0..NUM_OBJECTS as u8).map(|k| OBJECT_BASE + k).collect(),
@@ -97,6 +101,8 @@ impl MapParams {
             && self.vision_range_m > 0.0
             && self.obstacle_min_h_m < self.obstacle_max_h_m
             && self.evidence_min_points > 0
+            && self.evidence_min_frames > 0
+            && self.categories.len() <= crate::frame_marks::MAX_OBJECT_PLANES
             && self.floor_match_m < self.floor_change_m
             && self.growth_window > 0
             && self

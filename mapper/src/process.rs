@@ -41,6 +41,7 @@ fn channel_ids(mapper: &Mapper) -> [u8; MAP_MAX_CHANNELS] {
         ids[i] = match c.kind {
             ChannelKind::Object | ChannelKind::Stairs => c.category,
             ChannelKind::StairHeight => mfnp_shared::msg::CH_TAG_STAIR_HEIGHT,
+            ChannelKind::ObjectFrames => mfnp_shared::msg::CH_TAG_OBJECT_FRAMES,
             _ => 0xF0 + i as u8,
         };
     }

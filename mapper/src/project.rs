@@ -3,6 +3,7 @@
 //! scratch buffers have their frame width.
 
 use crate::channels::CategoryLut;
+use crate::frame_marks::FrameMarks;
 use crate::pixel::{first_phase, to_i32};
 use crate::projector::{FrameFactors, BEARING_BINS};
 use mfnp_shared::category::STAIRS;
@@ -106,8 +107,11 @@ pub(crate) struct PassOutput<'a> {
     pub semantic: &'a mut [u8],
     /// Highest stair point per cell (`stair_height_code`).
     pub stair_height: &'a mut [u8],
-    /// Per semantic plane: cells that reached the evidence threshold in this pass.
+    /// Per semantic plane: cells that reached the evidence threshold in this pass (stairs here;
+    /// objects when `marks` are applied).
     pub crossed: &'a mut [u32],
+    /// The object classes each cell got this frame; applied to the object planes after the pass.
+    pub marks: &'a mut FrameMarks,
     /// Grows over the stair cells that reached the threshold.
     pub stairs_box: &'a mut CellBox,
     pub bins: &'a mut BearingBins,
@@ -241,25 +245,33 @@ fn scatter_obstacles(row: &RowScratch, obstacle: &mut [u8]) {
     }
 }
 
-/// Semantic counts; like the obstacles, runs of pixels on the same cell of the same plane are
-/// summed first. The evidence threshold is crossed at most once per cell.
+/// Semantic evidence. Stair points are counted; like the obstacles, runs of pixels on the same
+/// cell are summed first, and the evidence threshold is crossed at most once per cell. Object
+/// points only mark their (class, cell) for this frame: objects count frames.
 #[inline(never)]
 fn scatter_semantic(cfg: &PassConfig, crow: &[u8], row: &RowScratch, out: &mut PassOutput) {
     let nn = cfg.n * cfg.n;
     let stairs = cfg.lut.plane[STAIRS as usize];
     let (mut prev, mut acc) = (0usize, 0u32);
+    let mut prev_mark = usize::MAX;
     for_each_set(&row.semantic, |u| {
         let p = cfg.lut.plane[crow[u] as usize];
         if p != CategoryLut::UNMAPPED {
             let i = row.idx[u] as usize;
-            if p == stairs {
-                let code = row.height[u];
-                let h = &mut out.stair_height[i];
-                *h = (*h).max(code);
-                // The distance only for a new maximum: a few pixels per frame.
-                if code > out.near_stair_top && near_camera(cfg, i) {
-                    out.near_stair_top = code;
+            if p != stairs {
+                let key = p as usize * nn + i;
+                if key != prev_mark {
+                    out.marks.mark(i, p as usize);
+                    prev_mark = key;
                 }
+                return;
+            }
+            let code = row.height[u];
+            let h = &mut out.stair_height[i];
+            *h = (*h).max(code);
+            // The distance only for a new maximum: a few pixels per frame.
+            if code > out.near_stair_top && near_camera(cfg, i) {
+                out.near_stair_top = code;
             }
             let key = p as usize * nn + i;
             if key != prev {

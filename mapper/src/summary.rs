@@ -5,7 +5,8 @@ use crate::project::PixelCounts;
 use serde::{Deserialize, Serialize};
 use std::collections::VecDeque;
 
-/// Cells of one object category with at least `evidence_min_points` points on the current floor.
+/// Cells of one object category labelled in at least `evidence_min_frames` frames on the current
+/// floor.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub struct CategoryEvidence {
     pub category: u8,

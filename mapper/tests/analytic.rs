@@ -161,7 +161,7 @@ fn stairs_are_mapped_as_stairs_not_obstacles() {
     let p = level();
     let s = m.update(&scene.render(&k, &p).frame(), &p).unwrap().clone();
     assert!(cells(&m, OBSTACLE, 1).is_empty());
-    let stairs_ch = m.num_channels() - 2;
+    let stairs_ch = m.num_channels() - 3;
     assert_eq!(m.channels()[stairs_ch].category, STAIRS);
     assert!(!cells(&m, stairs_ch, 1).is_empty());
     let loc = s.stairs.expect("stair region");
@@ -397,9 +397,10 @@ fn explored_growth_is_proportional() {
 fn channel_table_layout() {
     let m = Mapper::new(MapParams::default()).unwrap();
     let t = m.channels();
-    assert_eq!(t.len(), 4 + category::NUM_OBJECTS + 2);
+    assert_eq!(t.len(), 4 + category::NUM_OBJECTS + 3);
     assert_eq!(t[FIRST_OBJECT].category, CHAIR);
-    assert_eq!(t[t.len() - 2].category, STAIRS);
+    assert_eq!(t[t.len() - 3].category, STAIRS);
+    assert_eq!(t[t.len() - 2].kind, ChannelKind::ObjectFrames);
     assert_eq!(t.last().unwrap().kind, ChannelKind::StairHeight);
     assert_eq!(m.window_len(), t.len() * 480 * 480);
     let few = Mapper::new(MapParams {
@@ -407,7 +408,7 @@ fn channel_table_layout() {
         ..MapParams::default()
     })
     .unwrap();
-    assert_eq!(few.num_channels(), 7);
+    assert_eq!(few.num_channels(), 8);
     assert!(Mapper::new(MapParams {
         categories: vec![STAIRS],
         ..MapParams::default()

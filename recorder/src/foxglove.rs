@@ -350,6 +350,10 @@ pub fn grid(h: &MapHeader, cells: &[u8]) -> Value {
         let mut best = vec![0u8; plane];
         for c in CH_FIRST_OBJECT..chans {
             let id = h.channel_ids.get(c).copied().unwrap_or(0);
+            // class channels only: the tagged ones (stair height, object frames) are no label
+            if id >= mfnp_shared::msg::CH_TAG_STAIR_HEIGHT {
+                continue;
+            }
             for (i, &v) in ch(c).iter().enumerate() {
                 if v > best[i] {
                     best[i] = v;

@@ -2,7 +2,7 @@
 //! surroundings of a frontier candidate.
 
 use mfnp_shared::category;
-use mfnp_shared::msg::{stair_height_m, CH_TAG_STAIR_HEIGHT};
+use mfnp_shared::msg::{stair_height_m, CH_TAG_OBJECT_FRAMES, CH_TAG_STAIR_HEIGHT};
 
 use super::flights::{self, Axis};
 use super::way::Way;
@@ -51,31 +51,89 @@ impl<'a> MapWindow<'a> {
     }
 }
 
-/// Cells of the target channel with at least `min_points`, less those `ignored` (near a
-/// rejected or abandoned detection), and the one nearest the agent.
+/// How consistently the frames that labelled a cell gave it the target class. The mapper counts
+/// per cell the frames that labelled it with each class and with any object class; a cell
+/// counts as the target once `labelled / (frames + prior_frames) >= min`. The prior keeps a
+/// cell seen once from counting on that one frame: a detector that reads a chair as a sofa in
+/// one frame of ten reads it so in the first frame now and then, never in most of them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LabelShare {
+    pub min: f32,
+    pub prior_frames: f32,
+}
+
+impl LabelShare {
+    /// Every labelled cell counts (maps without the object frames channel).
+    pub const ANY: Self = Self {
+        min: 0.0,
+        prior_frames: 0.0,
+    };
+
+    fn accepts(&self, labelled: u8, frames: u8) -> bool {
+        // a frame that labelled the cell with the target is one of its object frames
+        let frames = frames.max(labelled) as f32;
+        labelled as f32 >= self.min * (frames + self.prior_frames)
+    }
+}
+
+/// The target evidence in a window.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TargetCells {
+    /// Cells that count.
+    pub cells: u32,
+    /// The one nearest the agent.
+    pub nearest: Point2,
+    /// Over the cells that count: the frames that gave them the target class over the frames
+    /// that gave them any object class (1 without the object frames channel).
+    pub share: f32,
+}
+
+/// Cells of the target channel with at least `min_points` that `share` accepts, less those
+/// `ignored` (near a rejected or abandoned detection), and the one nearest the agent.
 pub fn target_cells(
     w: &MapWindow,
     target: u8,
     min_points: u8,
+    share: LabelShare,
     agent: Point2,
     ignored: impl Fn(Point2) -> bool,
-) -> Option<(u32, Point2)> {
+) -> Option<TargetCells> {
     let plane = w.plane(w.channel_of(target)?);
+    let frames = w
+        .channel_of(CH_TAG_OBJECT_FRAMES)
+        .map(|ch| w.plane(ch))
+        .filter(|f| f.len() == plane.len());
+    let share = if frames.is_some() {
+        share
+    } else {
+        LabelShare::ANY
+    };
     let (mut n, mut best) = (0u32, None::<(f32, Point2)>);
+    let (mut labelled, mut seen) = (0u64, 0u64);
     for (i, &v) in plane.iter().enumerate() {
-        if v >= min_points {
-            let p = w.world(i / w.cols, i % w.cols);
-            if ignored(p) {
-                continue;
-            }
-            n += 1;
-            let d = p.dist(agent);
-            if best.is_none_or(|b| d < b.0) {
-                best = Some((d, p));
-            }
+        if v < min_points.max(1) {
+            continue;
+        }
+        let f = frames.map_or(v, |f| f[i].max(v));
+        if !share.accepts(v, f) {
+            continue;
+        }
+        let p = w.world(i / w.cols, i % w.cols);
+        if ignored(p) {
+            continue;
+        }
+        n += 1;
+        (labelled, seen) = (labelled + v as u64, seen + f as u64);
+        let d = p.dist(agent);
+        if best.is_none_or(|b| d < b.0) {
+            best = Some((d, p));
         }
     }
-    best.map(|(_, p)| (n, p))
+    best.map(|(_, nearest)| TargetCells {
+        cells: n,
+        nearest,
+        share: labelled as f32 / seen.max(1) as f32,
+    })
 }
 
 /// The flights in the window, each with its entry and direction read off the stair heights;

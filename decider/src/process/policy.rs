@@ -216,13 +216,18 @@ impl Policy {
 
         // 1. The target, confirmed by the VLM where one is configured.
         let detector = &self.detector;
-        let evidence = target_cells(&inp.map, inp.target, self.cfg.min_points, inp.agent, |p| {
-            detector.is_suppressed(p)
-        })
-        .map(|(cells, point)| TargetEvidence {
-            cells,
-            point,
-            p_seg: 1.0,
+        let evidence = target_cells(
+            &inp.map,
+            inp.target,
+            self.cfg.min_points,
+            self.cfg.label_share,
+            inp.agent,
+            |p| detector.is_suppressed(p),
+        )
+        .map(|t| TargetEvidence {
+            cells: t.cells,
+            point: t.nearest,
+            p_seg: t.share,
         });
         self.detector.watch_progress(step, inp.agent);
         self.detector.update(step, evidence);

@@ -10,6 +10,8 @@ use crate::spent::SpentConfig;
 use crate::stair_policy::{StairPolicyConfig, TermSwitches};
 use crate::target::TargetConfig;
 
+use super::map_features::LabelShare;
+
 /// Radius of the stair entrance goal, metres.
 pub(super) const ENTRANCE_RADIUS_M: f32 = 0.3;
 
@@ -32,6 +34,8 @@ pub struct PolicyConfig {
     pub replan_every: u32,
     /// Points a semantic cell needs to count (the mapper keeps raw counts).
     pub min_points: u8,
+    /// Which target cells count, by how consistently they were labelled the target.
+    pub label_share: LabelShare,
     pub object_radius_m: f32,
     pub explore_radius_m: f32,
     /// Half size of the square around a candidate whose objects and explored share are read
@@ -82,6 +86,7 @@ impl PolicyConfig {
                 0
             },
             give_up_steps: d.target_give_up_steps,
+            seg_only_threshold: d.seg_only_threshold,
             ..TargetConfig::default()
         };
         Self {
@@ -111,6 +116,10 @@ impl PolicyConfig {
             },
             replan_every: d.replan_every,
             min_points: 1,
+            label_share: LabelShare {
+                min: d.label_share,
+                prior_frames: d.label_prior_frames,
+            },
             object_radius_m: 0.5,
             explore_radius_m: 0.4,
             surroundings_half: 40,

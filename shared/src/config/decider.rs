@@ -49,6 +49,16 @@ pub struct DeciderConfig {
     pub confirm_threshold: f32,
     /// Minimum target cells in the map before a detection counts.
     pub min_target_cells: u32,
+    /// A target cell counts once the frames that labelled it with the target are this share of
+    /// the frames that labelled it with any object class, plus `label_prior_frames`: a detector
+    /// that reads a chair as a sofa now and then does not make it a sofa.
+    pub label_share: f32,
+    /// Frames added to a cell's object frames before the share is taken (0.6 with 2: a cell
+    /// labelled the target in each of its first 3 frames counts).
+    pub label_prior_frames: f32,
+    /// Without a VLM, a detection is confirmed if its cells' share (labelled target over
+    /// labelled any object) reaches this.
+    pub seg_only_threshold: f32,
     /// Give a confirmed target up after this many steps without getting 0.25 m nearer to it
     /// (an object with nowhere to stand beside it); 0: chase it to the end.
     pub target_give_up_steps: u32,
@@ -74,6 +84,9 @@ impl Default for DeciderConfig {
             beta: 0.5,
             confirm_threshold: 0.6,
             min_target_cells: 4,
+            label_share: 0.6,
+            label_prior_frames: 2.0,
+            seg_only_threshold: 0.6,
             target_give_up_steps: 150,
             llm: LlmConfig::default(),
             vlm: LlmConfig {
@@ -252,6 +265,19 @@ impl DeciderConfig {
         p.range(
             "decider.confirm_threshold",
             self.confirm_threshold as f64,
+            0.0,
+            1.0,
+        );
+        p.range("decider.label_share", self.label_share as f64, 0.0, 1.0);
+        p.range(
+            "decider.label_prior_frames",
+            self.label_prior_frames as f64,
+            0.0,
+            255.0,
+        );
+        p.range(
+            "decider.seg_only_threshold",
+            self.seg_only_threshold as f64,
             0.0,
             1.0,
         );

@@ -159,14 +159,21 @@ pub fn render_markdown() -> String {
     s.push_str("\n## Constants\n\n");
     s.push_str("- Map channels: 0 obstacle, 1 explored, 2 current position, 3 past positions, then one channel per\n");
     s.push_str(
-        "  object category (`channel_ids` gives the category id of each), the stairs channel\n",
+        "  object category (`channel_ids` gives the category id of each; the frames that labelled the\n",
     );
     s.push_str(&format!(
-        "  (`channel_ids` = {} = `category::STAIRS`), and last the stair height channel (tag {:#04x}:\n",
-        crate::category::STAIRS,
+        "  cell with that class), the stairs channel (`channel_ids` = {} = `category::STAIRS`; points),\n",
+        crate::category::STAIRS
+    ));
+    s.push_str(&format!(
+        "  the object frames channel (tag {:#04x}: the frames that labelled the cell with any object class),\n",
+        super::CH_TAG_OBJECT_FRAMES
+    ));
+    s.push_str(&format!(
+        "  and last the stair height channel (tag {:#04x}: per stair cell the highest stair point, code\n",
         super::CH_TAG_STAIR_HEIGHT
     ));
-    s.push_str("  per stair cell the highest stair point, code 128 + h/0.05 m relative to the floor, 0 = none).\n");
+    s.push_str("  128 + h/0.05 m relative to the floor, 0 = none). Counts saturate at 255.\n");
     s.push_str("  Fixed channels are tagged 0xF0 + index.\n");
     s.push_str(
         "- Map cell (r, c) covers x in [origin_x + c*res, +res), y in [origin_y + r*res, +res).\n",

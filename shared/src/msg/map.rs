@@ -9,8 +9,8 @@ pub const MAP_MAX_CHANNELS: usize = 24;
 pub const LOCAL_MAP_CELLS: usize = 480;
 pub const FULL_MAP_CELLS: usize = 960;
 
-/// Fixed channel indices; semantic channels follow from `CH_FIRST_OBJECT`, then stairs, then
-/// the stair height channel (last).
+/// Fixed channel indices; semantic channels follow from `CH_FIRST_OBJECT`, then stairs, the
+/// object frames channel and the stair height channel (last).
 pub const CH_OBSTACLE: usize = 0;
 pub const CH_EXPLORED: usize = 1;
 pub const CH_CURRENT: usize = 2;
@@ -21,6 +21,11 @@ pub const CH_FIRST_OBJECT: usize = 4;
 /// there, relative to the map's floor (`stair_height_code`). It tells the head of a flight from
 /// its foot, seen from either floor: the end level with the floor is where the flight is entered.
 pub const CH_TAG_STAIR_HEIGHT: u8 = 0xE0;
+/// `channel_ids` tag of the object frames channel: per cell the frames that labelled it with any
+/// object class (saturating). An object channel counts the frames that labelled the cell with its
+/// class, so their ratio is how consistently a detector saw that class there: one confused frame
+/// out of ten is not an object.
+pub const CH_TAG_OBJECT_FRAMES: u8 = 0xE1;
 /// Metres per step of the stair height code.
 pub const STAIR_HEIGHT_STEP_M: f32 = 0.05;
 
