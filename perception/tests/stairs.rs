@@ -87,11 +87,11 @@ fn map(f: &CameraFrame, k: &Intrinsics) -> (usize, usize) {
             .unwrap()
             .index
     };
-    let stairs = m.num_channels() - 2;
+    let stairs = m.num_channels() - 3;
     assert_eq!(
         channel(STAIRS),
         stairs,
-        "stairs is the last channel before the stair height"
+        "stairs come before the object frames and stair height channels"
     );
     let floor = m.floor(m.current_floor().unwrap()).unwrap();
     let count = |ch: usize| floor.plane(ch).iter().filter(|&&v| v > 0).count();
