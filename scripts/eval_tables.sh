@@ -7,6 +7,7 @@
 # Default policies: single-floor, mfnp, and the ablations. No LLM server is configured here, so
 # P_LLM and the frontier ranking come from the embedded co-occurrence prior (`mfnp-no-llm`
 # switches that term off). The binaries are copied first, so a rebuild does not change a run.
+# Logs are appended to, so resuming a policy keeps the log of the run it resumes.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 set_name=$1
@@ -28,7 +29,7 @@ dirs=()
 for p in "${policies[@]}"; do
   echo "== $p on $set_name ${noisy[*]}"
   "$out/bin/mfnp" eval --set "$set_name" --policy "$p" --out "$out/$p" --jobs "$jobs" "${noisy[@]}" "${limit[@]}" \
-    2> "$out/$p.log" | grep -E "episodes in" || { tail -20 "$out/$p.log"; exit 1; }
+    2>> "$out/$p.log" | grep -E "episodes in" || { tail -20 "$out/$p.log"; exit 1; }
   dirs+=("$out/$p")
 done
 python3 scripts/eval_table.py ${limit:+--common} "${dirs[@]}" | tee "$out/table.md"

@@ -3,16 +3,17 @@
 //! (it stands still, as beside an object with nowhere to stand); after `target_give_up_steps`
 //! the policy's object goal moves to the other bed, and the first is not taken up again.
 
-use mfnp_decider::process::map_features::MapWindow;
-use mfnp_decider::process::policy::{Policy, PolicyConfig, StepInput, StepOutput};
+mod window_step;
+
+use mfnp_decider::process::policy::{Policy, PolicyConfig, StepOutput};
 use mfnp_decider::Point2;
 use mfnp_shared::category;
 use mfnp_shared::config::Config;
-use mfnp_shared::msg::{EventKind, MapSummary, GOAL_OBJECT};
+use mfnp_shared::msg::{EventKind, GOAL_OBJECT};
+use window_step::Window;
 
 const ROWS: usize = 100;
 const COLS: usize = 160;
-const RES: f32 = 0.05;
 const BED: u8 = category::OBJECT_BASE + 1;
 const AGENT: Point2 = Point2::new(2.0, 2.5);
 
@@ -32,28 +33,13 @@ fn floor() -> (Vec<u8>, Vec<u8>) {
 }
 
 fn step(policy: &mut Policy, cells: &[u8], ids: &[u8], step: u32) -> StepOutput {
-    let summary = MapSummary::default();
-    policy.step(&StepInput {
-        episode_id: 1,
-        step,
-        target: BED,
-        map: MapWindow {
-            cells,
-            rows: ROWS,
-            cols: COLS,
-            channel_ids: ids,
-            channels: ids.len(),
-            origin_x: 0.0,
-            origin_y: 0.0,
-            resolution_m: RES,
-        },
-        summary: &summary,
-        floor: 0,
-        floor_z: 0.0,
-        agent: AGENT,
-        agent_yaw: 0.0,
-        on_stairs: false,
-    })
+    let w = Window {
+        cells,
+        ids,
+        rows: ROWS,
+        cols: COLS,
+    };
+    window_step::step(policy, &w, BED, AGENT, step)
 }
 
 fn policy(give_up_steps: u32) -> Policy {

@@ -4,16 +4,17 @@
 //! in one frame of ten is no sofa; a first glimpse is not enough; a sofa labelled so in eight
 //! frames of nine is confirmed, with its share as the segmentation confidence.
 
-use mfnp_decider::process::map_features::MapWindow;
-use mfnp_decider::process::policy::{Policy, PolicyConfig, StepInput, StepOutput};
+mod window_step;
+
+use mfnp_decider::process::policy::{Policy, PolicyConfig, StepOutput};
 use mfnp_decider::Point2;
 use mfnp_shared::category;
 use mfnp_shared::config::Config;
-use mfnp_shared::msg::{EventKind, MapSummary, CH_TAG_OBJECT_FRAMES, GOAL_OBJECT};
+use mfnp_shared::msg::{EventKind, CH_TAG_OBJECT_FRAMES, GOAL_OBJECT};
+use window_step::Window;
 
 const ROWS: usize = 100;
 const COLS: usize = 160;
-const RES: f32 = 0.05;
 const AGENT: Point2 = Point2::new(2.0, 2.5);
 
 /// Channels: obstacle, explored, two unused, sofa, object frames. Free explored floor; a 10 x 10
@@ -38,28 +39,13 @@ fn floor(sofa: u8, frames: u8, with_frames_channel: bool) -> (Vec<u8>, Vec<u8>) 
 }
 
 fn step(policy: &mut Policy, cells: &[u8], ids: &[u8], step: u32) -> StepOutput {
-    let summary = MapSummary::default();
-    policy.step(&StepInput {
-        episode_id: 1,
-        step,
-        target: category::SOFA,
-        map: MapWindow {
-            cells,
-            rows: ROWS,
-            cols: COLS,
-            channel_ids: ids,
-            channels: ids.len(),
-            origin_x: 0.0,
-            origin_y: 0.0,
-            resolution_m: RES,
-        },
-        summary: &summary,
-        floor: 0,
-        floor_z: 0.0,
-        agent: AGENT,
-        agent_yaw: 0.0,
-        on_stairs: false,
-    })
+    let w = Window {
+        cells,
+        ids,
+        rows: ROWS,
+        cols: COLS,
+    };
+    window_step::step(policy, &w, category::SOFA, AGENT, step)
 }
 
 /// Runs a few steps on one map; returns (detected, confirmed with c, object goal set).
