@@ -300,13 +300,12 @@ fn add_semantic(cfg: &PassConfig, out: &mut PassOutput, key: usize, acc: u32) {
     let old = *cell as u32;
     *cell = (old + acc).min(255) as u8;
     let before = cfg.evidence_before as u32;
+    // only stair points are counted here (objects count frames, `FrameMarks`)
     if old <= before && old + acc > before {
         let nn = cfg.n * cfg.n;
         let (p, i) = (key / nn, key % nn);
         out.crossed[p] += 1;
-        if p == cfg.lut.plane[STAIRS as usize] as usize {
-            out.stairs_box.add((i / cfg.n) as u32, (i % cfg.n) as u32);
-        }
+        out.stairs_box.add((i / cfg.n) as u32, (i % cfg.n) as u32);
     }
 }
 

@@ -69,10 +69,9 @@ impl LabelShare {
         prior_frames: 0.0,
     };
 
+    /// `frames` counts the cell's object frames, at least `labelled`.
     fn accepts(&self, labelled: u8, frames: u8) -> bool {
-        // a frame that labelled the cell with the target is one of its object frames
-        let frames = frames.max(labelled) as f32;
-        labelled as f32 >= self.min * (frames + self.prior_frames)
+        labelled as f32 >= self.min * (frames as f32 + self.prior_frames)
     }
 }
 
@@ -114,6 +113,7 @@ pub fn target_cells(
         if v < min_points.max(1) {
             continue;
         }
+        // a frame that labelled the cell with the target is one of its object frames
         let f = frames.map_or(v, |f| f[i].max(v));
         if !share.accepts(v, f) {
             continue;
