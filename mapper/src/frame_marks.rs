@@ -1,7 +1,11 @@
 //! Which object classes labelled which cells in the frame being projected, so that each object
 //! channel and the object frames channel count a frame once however many of its points land
 //! in the cell. A sparse accumulator: marks are set during the pixel pass and applied (and
-//! cleared) at the end of the frame by visiting only the cells the frame touched.
+//! cleared) at the end of the frame by visiting only the cells the frame touched. Applying them
+//! also keeps each object plane's count of the cells that count as that object (the summary's
+//! "seen on this floor"), which a frame can raise or lower only in the cells it touched.
+
+use mfnp_shared::label_share::LabelShare;
 
 /// Object planes a mark holds: one bit each.
 pub const MAX_OBJECT_PLANES: usize = 32;
@@ -19,9 +23,29 @@ pub(crate) struct ObjectPlanes<'a> {
     pub objects: &'a mut [u8],
     /// The object frames plane.
     pub frames: &'a mut [u8],
-    /// Per object plane: cells that reached `min_frames` this frame (added to).
-    pub crossed: &'a mut [u32],
+    /// Per object plane: the cells that count as that object, kept up to date.
+    pub counted: &'a mut [u32],
+    /// A cell counts as an object once labelled so in this many frames...
     pub min_frames: u8,
+    /// ...and consistently.
+    pub share: LabelShare,
+}
+
+impl ObjectPlanes<'_> {
+    fn counts(&self, labelled: u8, frames: u8) -> bool {
+        labelled >= self.min_frames && self.share.accepts(labelled, frames)
+    }
+
+    /// Cells of plane `p` that count, from the planes (after a restore).
+    pub fn recount(&self, p: usize) -> u32 {
+        let nn = self.frames.len();
+        let plane = &self.objects[p * nn..][..nn];
+        plane
+            .iter()
+            .zip(self.frames.iter())
+            .filter(|&(&c, &f)| c > 0 && self.counts(c, f))
+            .count() as u32
+    }
 }
 
 impl FrameMarks {
@@ -51,22 +75,31 @@ impl FrameMarks {
     }
 
     /// Adds one frame to every marked (plane, cell) and to each touched cell's object frames,
-    /// and clears the marks.
+    /// updates the counted cells, and clears the marks.
     pub fn apply(&mut self, out: &mut ObjectPlanes) {
         let nn = self.mask.len();
+        let planes = out.counted.len();
         for &cell in &self.touched {
             let i = cell as usize;
-            let mut bits = std::mem::take(&mut self.mask[i]);
-            let f = &mut out.frames[i];
-            *f = f.saturating_add(1);
-            while bits != 0 {
-                let p = bits.trailing_zeros() as usize;
-                bits &= bits - 1;
+            let bits = std::mem::take(&mut self.mask[i]);
+            let f_old = out.frames[i];
+            let f_new = f_old.saturating_add(1);
+            out.frames[i] = f_new;
+            // The new frame is one more of every class's denominator here: a class it did not
+            // label can stop counting, so every class present is looked at, not only the marked.
+            for p in 0..planes {
+                let marked = bits >> p & 1 != 0;
                 let c = &mut out.objects[p * nn + i];
                 let old = *c;
-                *c = old.saturating_add(1);
-                if old < out.min_frames && *c >= out.min_frames {
-                    out.crossed[p] += 1;
+                if old == 0 && !marked {
+                    continue;
+                }
+                let new = if marked { old.saturating_add(1) } else { old };
+                *c = new;
+                match (old > 0 && out.counts(old, f_old), out.counts(new, f_new)) {
+                    (false, true) => out.counted[p] += 1,
+                    (true, false) => out.counted[p] -= 1,
+                    _ => {}
                 }
             }
         }
@@ -85,7 +118,7 @@ mod tests {
         marks.resize(nn);
         let mut objects = vec![0u8; 2 * nn];
         let mut frames = vec![0u8; nn];
-        let mut crossed = vec![0u32; 2];
+        let mut counted = vec![0u32; 2];
         for _frame in 0..3 {
             // many points of class 0 in cell 5, one of class 1 there too, class 1 in cell 9
             for _ in 0..100 {
@@ -96,8 +129,9 @@ mod tests {
             marks.apply(&mut ObjectPlanes {
                 objects: &mut objects,
                 frames: &mut frames,
-                crossed: &mut crossed,
+                counted: &mut counted,
                 min_frames: 2,
+                share: LabelShare::ANY,
             });
         }
         assert_eq!(objects[5], 3);
@@ -106,14 +140,15 @@ mod tests {
         assert_eq!(frames[5], 3, "two classes in one frame are one frame");
         assert_eq!(frames[9], 3);
         assert_eq!(frames.iter().map(|&f| f as u32).sum::<u32>(), 6);
-        // each (plane, cell) crosses the threshold once, on its second frame
-        assert_eq!(crossed, vec![1, 2]);
+        // each (plane, cell) counts from its second frame on
+        assert_eq!(counted, vec![1, 2]);
         // the marks are cleared: an empty frame changes nothing
         marks.apply(&mut ObjectPlanes {
             objects: &mut objects,
             frames: &mut frames,
-            crossed: &mut crossed,
+            counted: &mut counted,
             min_frames: 2,
+            share: LabelShare::ANY,
         });
         assert_eq!(frames[5], 3);
     }
@@ -122,16 +157,52 @@ mod tests {
     fn counts_saturate() {
         let mut marks = FrameMarks::new();
         marks.resize(1);
-        let (mut objects, mut frames, mut crossed) = (vec![254u8], vec![254u8], vec![0u32]);
+        let (mut objects, mut frames, mut counted) = (vec![254u8], vec![254u8], vec![1u32]);
         for _ in 0..3 {
             marks.mark(0, 0);
             marks.apply(&mut ObjectPlanes {
                 objects: &mut objects,
                 frames: &mut frames,
-                crossed: &mut crossed,
+                counted: &mut counted,
                 min_frames: 1,
+                share: LabelShare::DEFAULT,
             });
         }
-        assert_eq!((objects[0], frames[0], crossed[0]), (255, 255, 0));
+        assert_eq!((objects[0], frames[0], counted[0]), (255, 255, 1));
+    }
+
+    #[test]
+    fn a_cell_counts_while_its_label_is_consistent() {
+        const CHAIR: usize = 0;
+        const SOFA: usize = 1;
+        let mut marks = FrameMarks::new();
+        marks.resize(1);
+        let (mut objects, mut frames, mut counted) = (vec![0u8; 2], vec![0u8], vec![0u32; 2]);
+        // (classes the frame labels the cell with, chair counted, sofa counted)
+        let frames_seen: [(&[usize], u32, u32); 7] = [
+            (&[CHAIR], 0, 0),
+            (&[CHAIR], 0, 0),
+            (&[CHAIR], 1, 0), // 3 / (3 + 2)
+            (&[SOFA], 0, 0),  // chair 3 / (4 + 2): a frame it did not label lowers its share
+            (&[CHAIR], 0, 0), // 4 / 7
+            (&[CHAIR], 1, 0), // 5 / 8
+            (&[CHAIR, SOFA], 1, 0),
+        ];
+        for (k, &(labels, chair, sofa)) in frames_seen.iter().enumerate() {
+            for &p in labels {
+                marks.mark(0, p);
+            }
+            let mut planes = ObjectPlanes {
+                objects: &mut objects,
+                frames: &mut frames,
+                counted: &mut counted,
+                min_frames: 1,
+                share: LabelShare::DEFAULT,
+            };
+            marks.apply(&mut planes);
+            let recounted = [planes.recount(CHAIR), planes.recount(SOFA)];
+            assert_eq!(counted, vec![chair, sofa], "after frame {k}");
+            assert_eq!(counted, recounted, "after frame {k}");
+        }
     }
 }

@@ -182,6 +182,22 @@ impl Mapper {
     pub fn restore(&mut self, r: crate::persist::Restored) {
         self.origin = r.origin;
         self.floors = r.floors;
+        // Counted under this instance's rule, whatever the one that wrote the snapshot used.
+        let objects = self.params.categories.len();
+        for f in &mut self.floors {
+            let nn = f.n * f.n;
+            // objects, stairs, object frames, ...
+            let (semantic, rest) = f.data[channels::FIRST_OBJECT * nn..].split_at_mut(objects * nn);
+            let planes = ObjectPlanes {
+                objects: semantic,
+                frames: &mut rest[nn..][..nn],
+                counted: &mut [],
+                min_frames: self.params.evidence_min_frames,
+                share: self.params.label_share,
+            };
+            let counts: Vec<u32> = (0..objects).map(|k| planes.recount(k)).collect();
+            f.evidence_cells[..objects].copy_from_slice(&counts);
+        }
         self.current = r.current;
         self.tracker.reset();
     }
@@ -336,8 +352,9 @@ impl Mapper {
         out.marks.apply(&mut ObjectPlanes {
             objects: &mut out.semantic[..objects_len],
             frames: object_frames,
-            crossed: out.crossed,
+            counted: &mut floor.evidence_cells[..p.categories.len()],
             min_frames: p.evidence_min_frames,
+            share: p.label_share,
         });
         if let Some(h) = mfnp_shared::msg::stair_height_m(out.near_stair_top) {
             let top = floor.height_m + h;

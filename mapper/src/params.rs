@@ -3,6 +3,7 @@
 
 use mfnp_shared::camera::DEFAULT_CAMERA_HEIGHT_M;
 use mfnp_shared::category::{object_index, NUM_OBJECTS, OBJECT_BASE};
+use mfnp_shared::label_share::LabelShare;
 use serde::{Deserialize, Serialize};
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -44,6 +45,9 @@ pub struct MapParams {
     /// Frames that must label an object cell before it counts in the summary. One frame puts
     /// far more than the reference's 5 points in a cell, so 1 is its equivalent.
     pub evidence_min_frames: u8,
+    /// ...and consistently (the decider's rule, `decider.label_share`): a chair read as a sofa
+    /// in one frame does not put a sofa on the floor.
+    pub label_share: LabelShare,
     /// Agent mark half-size: a (2r+1)^2 block (reference: 5x5 -> r = 2).
     pub agent_mark_radius_cells: usize,
     /// If true, max-range returns carve explored space up to the max depth along their ray
@@ -80,6 +84,7 @@ impl Default for MapParams {
             min_confidence: 230,
             evidence_min_points: 5,
             evidence_min_frames: 1,
+            label_share: LabelShare::DEFAULT,
             agent_mark_radius_cells: 2,
             max_range_carves: false,
             categories: (0..NUM_OBJECTS as u8).map(|k| OBJECT_BASE + k).collect(),
@@ -102,6 +107,8 @@ impl MapParams {
             && self.obstacle_min_h_m < self.obstacle_max_h_m
             && self.evidence_min_points > 0
             && self.evidence_min_frames > 0
+            && (0.0..=1.0).contains(&self.label_share.min)
+            && (0.0..=255.0).contains(&self.label_share.prior_frames)
             && self.categories.len() <= crate::frame_marks::MAX_OBJECT_PLANES
             && self.floor_match_m < self.floor_change_m
             && self.growth_window > 0

@@ -15,6 +15,8 @@ use mfnp_shared::pose::CameraPose;
 use mfnp_shared::runtime::{create_node, now_ns, Inlet, Outlet, Profiler, Shutdown, Systemd};
 use mfnp_shared::services;
 
+use mfnp_shared::label_share::LabelShare;
+
 use crate::persist::Persistence;
 use crate::{ChannelKind, Frame, MapParams, Mapper, WindowHeader};
 
@@ -30,6 +32,10 @@ pub fn params_from_config(cfg: &Config) -> MapParams {
         obstacle_max_h_m: m.obstacle_max_m,
         min_confidence: (m.min_confidence * 255.0).round() as u8,
         growth_window: m.growth_window as usize,
+        label_share: LabelShare {
+            min: cfg.decider.label_share,
+            prior_frames: cfg.decider.label_prior_frames,
+        },
         ..MapParams::default()
     }
 }

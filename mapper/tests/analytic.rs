@@ -92,6 +92,10 @@ fn object_lands_in_its_channel() {
     let mut m = Mapper::new(MapParams::default()).unwrap();
     let p = level();
     let s = m.update(&scene.render(&k, &p).frame(), &p).unwrap().clone();
+    // one frame is not yet "seen" (the label share's prior): three consistent ones are
+    assert!(s.seen().next().is_none());
+    m.update(&scene.render(&k, &p).frame(), &p).unwrap();
+    let s = m.update(&scene.render(&k, &p).frame(), &p).unwrap().clone();
     let ch = object_channel(&m, CHAIR);
     let hits = cells(&m, ch, 1);
     assert!(!hits.is_empty());

@@ -4,9 +4,10 @@
 //! as a share of 1/5.
 
 use mfnp_mapper::synth::Scene;
-use mfnp_mapper::{ChannelKind, MapParams, Mapper};
+use mfnp_mapper::{ChannelKind, MapParams, MapSummary, Mapper};
 use mfnp_shared::camera::Intrinsics;
 use mfnp_shared::category::{CHAIR, SOFA};
+use mfnp_shared::label_share::LabelShare;
 use mfnp_shared::pose::CameraPose;
 
 fn level() -> CameraPose {
@@ -53,23 +54,47 @@ fn a_confused_frame_shows_as_a_share() {
         .filter(|&i| f.plane(chair)[i] > 0)
         .collect();
     assert!(hits.len() >= 10, "{} chair cells", hits.len());
-    for i in hits {
+    for &i in &hits {
         // hundreds of points per cell and frame, one count per frame
         assert_eq!(f.plane(frames_ch)[i], 5, "cell {i}");
         assert_eq!(f.plane(chair)[i], 4, "cell {i}");
         assert_eq!(f.plane(sofa)[i], 1, "cell {i}");
     }
+    // "Seen on this floor" takes the decider's label share (0.6 with a prior of 2 frames):
+    // 4 chair frames of 5 are 4 / 7, not yet; the sixth makes it 5 / 8, and the sofa frame
+    // never puts a sofa on the floor.
     let s = m.update(&scene.render(&k, &p).frame(), &p).unwrap();
-    let cells_of = |id| {
-        s.categories
-            .iter()
-            .find(|c| c.category == id)
-            .unwrap()
-            .cells
-    };
-    assert_eq!(
-        cells_of(CHAIR),
-        cells_of(SOFA),
-        "both were labelled once at least"
-    );
+    assert_eq!(cells_of(s, CHAIR), hits.len() as u32);
+    assert_eq!(cells_of(s, SOFA), 0);
+}
+
+#[test]
+fn without_the_share_one_confused_frame_puts_the_object_on_the_floor() {
+    let k = Intrinsics::default();
+    let mut scene = Scene::default();
+    scene
+        .floor(0.0)
+        .push([2.0, 0.5, 0.0], [2.5, 1.0, 0.9], CHAIR);
+    let mut m = Mapper::new(MapParams {
+        label_share: LabelShare::ANY,
+        ..MapParams::default()
+    })
+    .unwrap();
+    let p = level();
+    let mut f = scene.render(&k, &p);
+    m.update(&f.frame(), &p).unwrap();
+    for c in f.category.iter_mut().filter(|c| **c == CHAIR) {
+        *c = SOFA;
+    }
+    let s = m.update(&f.frame(), &p).unwrap();
+    assert!(cells_of(s, CHAIR) >= 10);
+    assert_eq!(cells_of(s, SOFA), cells_of(s, CHAIR));
+}
+
+fn cells_of(s: &MapSummary, id: u8) -> u32 {
+    s.categories
+        .iter()
+        .find(|c| c.category == id)
+        .unwrap()
+        .cells
 }

@@ -6,17 +6,27 @@ use mfnp_mapper::synth::Scene;
 use mfnp_mapper::{MapParams, Mapper};
 use mfnp_shared::camera::Intrinsics;
 use mfnp_shared::category;
+use mfnp_shared::label_share::LabelShare;
 use mfnp_shared::pose::CameraPose;
 
-fn mapped() -> Mapper {
-    let k = Intrinsics::default();
+fn scene() -> Scene {
     let mut scene = Scene::default();
     scene
         .floor(0.0)
         .push([3.0, -6.0, 0.0], [3.1, 6.0, 2.5], category::WALL)
         .push([1.5, -0.5, 0.0], [2.0, 0.5, 0.8], category::BED)
         .push([-2.0, 1.0, 0.0], [-1.0, 2.0, 0.3], category::STAIRS);
-    let mut m = Mapper::new(MapParams::default()).unwrap();
+    scene
+}
+
+fn mapped() -> Mapper {
+    mapped_with(MapParams::default())
+}
+
+fn mapped_with(params: MapParams) -> Mapper {
+    let k = Intrinsics::default();
+    let scene = scene();
+    let mut m = Mapper::new(params).unwrap();
     for yaw in [0.0f32, 90.0, 180.0, 270.0] {
         let p = CameraPose {
             x: 0.2,
@@ -60,6 +70,59 @@ fn a_snapshot_restores_every_floor_byte_for_byte() {
         assert_eq!(a.window_offset(), b.window_offset());
     }
     assert!(m.floors()[0].explored_cells() > 1000);
+    // The summary's object counts are recounted from the planes, so the restored mapper goes on
+    // counting as the one that never stopped.
+    let (mut m, k) = (m, Intrinsics::default());
+    let p = CameraPose {
+        x: 0.2,
+        y: -0.1,
+        z: 0.88,
+        yaw: 0.0,
+        pitch: -0.2,
+    };
+    for _ in 0..3 {
+        let f = scene().render(&k, &p);
+        let a = m.update(&f.frame(), &p).unwrap().categories.clone();
+        let b = back.update(&f.frame(), &p).unwrap().categories.clone();
+        assert_eq!(a, b);
+    }
+    let bed = |m: &Mapper| {
+        m.summary()
+            .categories
+            .iter()
+            .find(|c| c.category == category::BED)
+            .unwrap()
+            .cells
+    };
+    assert!(bed(&m) > 0);
+    assert_eq!(bed(&m), bed(&back));
+}
+
+#[test]
+fn a_restore_counts_objects_under_the_restoring_mappers_rule() {
+    let any = MapParams {
+        label_share: LabelShare::ANY,
+        ..MapParams::default()
+    };
+    let (strict, loose) = (mapped(), mapped_with(any.clone()));
+    let (n, ch, w) = geometry(&strict);
+    let mut back = Mapper::new(any).unwrap();
+    back.restore(persist::decode(&persist::encode(&strict, 1), n, ch, w).unwrap());
+    let k = Intrinsics::default();
+    let p = CameraPose {
+        x: 0.2,
+        y: -0.1,
+        z: 0.88,
+        yaw: 0.0,
+        pitch: -0.2,
+    };
+    let f = scene().render(&k, &p);
+    let (mut strict, mut loose) = (strict, loose);
+    let a = strict.update(&f.frame(), &p).unwrap().categories.clone();
+    let b = loose.update(&f.frame(), &p).unwrap().categories.clone();
+    let c = back.update(&f.frame(), &p).unwrap().categories.clone();
+    assert_ne!(a, b, "the two rules count differently here");
+    assert_eq!(b, c);
 }
 
 #[test]

@@ -4,6 +4,7 @@
 
 pub mod camera;
 pub mod category;
+pub mod label_share;
 pub mod pose;
 
 #[cfg(feature = "ipc")]

@@ -2,6 +2,7 @@
 //! surroundings of a frontier candidate.
 
 use mfnp_shared::category;
+pub use mfnp_shared::label_share::LabelShare;
 use mfnp_shared::msg::{stair_height_m, CH_TAG_OBJECT_FRAMES, CH_TAG_STAIR_HEIGHT};
 
 use super::flights::{self, Axis};
@@ -48,30 +49,6 @@ impl<'a> MapWindow<'a> {
         let r = ((p.y - self.origin_y) / self.resolution_m).floor();
         (c >= 0.0 && r >= 0.0 && (c as usize) < self.cols && (r as usize) < self.rows)
             .then_some((r as usize, c as usize))
-    }
-}
-
-/// How consistently the frames that labelled a cell gave it the target class. The mapper counts
-/// per cell the frames that labelled it with each class and with any object class; a cell
-/// counts as the target once `labelled / (frames + prior_frames) >= min`. The prior keeps a
-/// cell seen once from counting on that one frame: a detector that reads a chair as a sofa in
-/// one frame of ten reads it so in the first frame now and then, never in most of them.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LabelShare {
-    pub min: f32,
-    pub prior_frames: f32,
-}
-
-impl LabelShare {
-    /// Every labelled cell counts (maps without the object frames channel).
-    pub const ANY: Self = Self {
-        min: 0.0,
-        prior_frames: 0.0,
-    };
-
-    /// `frames` counts the cell's object frames, at least `labelled`.
-    fn accepts(&self, labelled: u8, frames: u8) -> bool {
-        labelled as f32 >= self.min * (frames as f32 + self.prior_frames)
     }
 }
 
