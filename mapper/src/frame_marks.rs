@@ -98,7 +98,7 @@ impl FrameMarks {
                 *c = new;
                 match (old > 0 && out.counts(old, f_old), out.counts(new, f_new)) {
                     (false, true) => out.counted[p] += 1,
-                    (true, false) => out.counted[p] -= 1,
+                    (true, false) => out.counted[p] = out.counted[p].saturating_sub(1),
                     _ => {}
                 }
             }

@@ -28,16 +28,21 @@ fn mapped_with(params: MapParams) -> Mapper {
     let scene = scene();
     let mut m = Mapper::new(params).unwrap();
     for yaw in [0.0f32, 90.0, 180.0, 270.0] {
-        let p = CameraPose {
-            x: 0.2,
-            y: -0.1,
-            z: 0.88,
-            yaw: yaw.to_radians(),
-            pitch: -0.2,
-        };
+        let p = facing(yaw);
         m.update(&scene.render(&k, &p).frame(), &p).unwrap();
     }
     m
+}
+
+/// The camera at the mapping spot, turned `yaw_deg`.
+fn facing(yaw_deg: f32) -> CameraPose {
+    CameraPose {
+        x: 0.2,
+        y: -0.1,
+        z: 0.88,
+        yaw: yaw_deg.to_radians(),
+        pitch: -0.2,
+    }
 }
 
 fn geometry(m: &Mapper) -> (usize, usize, usize) {
@@ -73,13 +78,7 @@ fn a_snapshot_restores_every_floor_byte_for_byte() {
     // The summary's object counts are recounted from the planes, so the restored mapper goes on
     // counting as the one that never stopped.
     let (mut m, k) = (m, Intrinsics::default());
-    let p = CameraPose {
-        x: 0.2,
-        y: -0.1,
-        z: 0.88,
-        yaw: 0.0,
-        pitch: -0.2,
-    };
+    let p = facing(0.0);
     for _ in 0..3 {
         let f = scene().render(&k, &p);
         let a = m.update(&f.frame(), &p).unwrap().categories.clone();
@@ -109,13 +108,7 @@ fn a_restore_counts_objects_under_the_restoring_mappers_rule() {
     let mut back = Mapper::new(any).unwrap();
     back.restore(persist::decode(&persist::encode(&strict, 1), n, ch, w).unwrap());
     let k = Intrinsics::default();
-    let p = CameraPose {
-        x: 0.2,
-        y: -0.1,
-        z: 0.88,
-        yaw: 0.0,
-        pitch: -0.2,
-    };
+    let p = facing(0.0);
     let f = scene().render(&k, &p);
     let (mut strict, mut loose) = (strict, loose);
     let a = strict.update(&f.frame(), &p).unwrap().categories.clone();

@@ -51,7 +51,9 @@ pub struct DeciderConfig {
     pub min_target_cells: u32,
     /// A target cell counts once the frames that labelled it with the target are this share of
     /// the frames that labelled it with any object class, plus `label_prior_frames`: a detector
-    /// that reads a chair as a sofa now and then does not make it a sofa.
+    /// that reads a chair as a sofa now and then does not make it a sofa. The mapper's summary
+    /// ("seen on this floor", which feeds the floor-change prior) counts object cells by the
+    /// same rule.
     pub label_share: f32,
     /// Frames added to a cell's object frames before the share is taken (0.6 with 2: a cell
     /// labelled the target in each of its first 3 frames counts).
