@@ -17,7 +17,8 @@ pub struct FloorMap {
     /// Window offset (row, col) of its cell (0,0) in this map.
     pub(crate) window_rc: (usize, usize),
     pub(crate) explored_cells: u32,
-    /// Per semantic plane (objects then stairs): cells at or above the evidence threshold.
+    /// Per semantic plane: object cells that count (enough frames, a consistent label), then
+    /// stair cells at or above the point threshold.
     pub(crate) evidence_cells: Vec<u32>,
     pub(crate) stairs_box: CellBox,
     pub(crate) stairs_region: Option<StairRegion>,

@@ -7,6 +7,7 @@ use std::time::Duration;
 
 use mfnp_shared::category;
 use mfnp_shared::config::Config;
+use mfnp_shared::label_share::LabelShare;
 use mfnp_shared::msg::{
     CameraFrame, FullMap, LocalMap, MapHeader, MapSummary as SummaryMsg, FRAME_FLAG_EPISODE_START,
     MAP_MAX_CHANNELS, SUMMARY_MAX_CATEGORIES,
@@ -14,8 +15,6 @@ use mfnp_shared::msg::{
 use mfnp_shared::pose::CameraPose;
 use mfnp_shared::runtime::{create_node, now_ns, Inlet, Outlet, Profiler, Shutdown, Systemd};
 use mfnp_shared::services;
-
-use mfnp_shared::label_share::LabelShare;
 
 use crate::persist::Persistence;
 use crate::{ChannelKind, Frame, MapParams, Mapper, WindowHeader};

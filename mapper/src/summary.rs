@@ -5,8 +5,8 @@ use crate::project::PixelCounts;
 use serde::{Deserialize, Serialize};
 use std::collections::VecDeque;
 
-/// Cells of one object category labelled in at least `evidence_min_frames` frames on the current
-/// floor.
+/// Cells of one object category on the current floor labelled so in at least
+/// `evidence_min_frames` frames and consistently (`MapParams::label_share`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub struct CategoryEvidence {
     pub category: u8,
