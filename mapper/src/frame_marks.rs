@@ -17,6 +17,30 @@ pub(crate) struct FrameMarks {
     touched: Vec<u32>,
 }
 
+/// When a cell counts as an object (the summary's "seen on this floor").
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct ObjectRule {
+    /// Labelled so in at least this many frames...
+    pub min_frames: u8,
+    /// ...and consistently.
+    pub share: LabelShare,
+}
+
+impl ObjectRule {
+    fn counts(&self, labelled: u8, frames: u8) -> bool {
+        labelled >= self.min_frames && self.share.accepts(labelled, frames)
+    }
+
+    /// Cells of one object plane that count, from the planes (after a restore).
+    pub fn count_cells(&self, plane: &[u8], frames: &[u8]) -> u32 {
+        plane
+            .iter()
+            .zip(frames)
+            .filter(|&(&c, &f)| c > 0 && self.counts(c, f))
+            .count() as u32
+    }
+}
+
 /// The object planes of one floor the marks are applied to.
 pub(crate) struct ObjectPlanes<'a> {
     /// The object planes, contiguous (plane `p` at `p * nn`).
@@ -25,27 +49,7 @@ pub(crate) struct ObjectPlanes<'a> {
     pub frames: &'a mut [u8],
     /// Per object plane: the cells that count as that object, kept up to date.
     pub counted: &'a mut [u32],
-    /// A cell counts as an object once labelled so in this many frames...
-    pub min_frames: u8,
-    /// ...and consistently.
-    pub share: LabelShare,
-}
-
-impl ObjectPlanes<'_> {
-    fn counts(&self, labelled: u8, frames: u8) -> bool {
-        labelled >= self.min_frames && self.share.accepts(labelled, frames)
-    }
-
-    /// Cells of plane `p` that count, from the planes (after a restore).
-    pub fn recount(&self, p: usize) -> u32 {
-        let nn = self.frames.len();
-        let plane = &self.objects[p * nn..][..nn];
-        plane
-            .iter()
-            .zip(self.frames.iter())
-            .filter(|&(&c, &f)| c > 0 && self.counts(c, f))
-            .count() as u32
-    }
+    pub rule: ObjectRule,
 }
 
 impl FrameMarks {
@@ -96,7 +100,10 @@ impl FrameMarks {
                 }
                 let new = if marked { old.saturating_add(1) } else { old };
                 *c = new;
-                match (old > 0 && out.counts(old, f_old), out.counts(new, f_new)) {
+                match (
+                    old > 0 && out.rule.counts(old, f_old),
+                    out.rule.counts(new, f_new),
+                ) {
                     (false, true) => out.counted[p] += 1,
                     (true, false) => out.counted[p] = out.counted[p].saturating_sub(1),
                     _ => {}
@@ -130,8 +137,10 @@ mod tests {
                 objects: &mut objects,
                 frames: &mut frames,
                 counted: &mut counted,
-                min_frames: 2,
-                share: LabelShare::ANY,
+                rule: ObjectRule {
+                    min_frames: 2,
+                    share: LabelShare::ANY,
+                },
             });
         }
         assert_eq!(objects[5], 3);
@@ -147,8 +156,10 @@ mod tests {
             objects: &mut objects,
             frames: &mut frames,
             counted: &mut counted,
-            min_frames: 2,
-            share: LabelShare::ANY,
+            rule: ObjectRule {
+                min_frames: 2,
+                share: LabelShare::ANY,
+            },
         });
         assert_eq!(frames[5], 3);
     }
@@ -164,8 +175,10 @@ mod tests {
                 objects: &mut objects,
                 frames: &mut frames,
                 counted: &mut counted,
-                min_frames: 1,
-                share: LabelShare::DEFAULT,
+                rule: ObjectRule {
+                    min_frames: 1,
+                    share: LabelShare::DEFAULT,
+                },
             });
         }
         assert_eq!((objects[0], frames[0], counted[0]), (255, 255, 1));
@@ -196,11 +209,17 @@ mod tests {
                 objects: &mut objects,
                 frames: &mut frames,
                 counted: &mut counted,
-                min_frames: 1,
-                share: LabelShare::DEFAULT,
+                rule: ObjectRule {
+                    min_frames: 1,
+                    share: LabelShare::DEFAULT,
+                },
             };
             marks.apply(&mut planes);
-            let recounted = [planes.recount(CHAIR), planes.recount(SOFA)];
+            let rule = planes.rule;
+            let recounted = [
+                rule.count_cells(&objects[..1], &frames),
+                rule.count_cells(&objects[1..], &frames),
+            ];
             assert_eq!(counted, vec![chair, sofa], "after frame {k}");
             assert_eq!(counted, recounted, "after frame {k}");
         }

@@ -4,7 +4,7 @@ use crate::agent::{clear_agent, mark_agent, near_stairs};
 use crate::carve::carve;
 use crate::channels::{self, CategoryLut, ChannelInfo};
 use crate::floor::{FloorDecision, FloorMap, FloorTracker};
-use crate::frame_marks::{FrameMarks, ObjectPlanes};
+use crate::frame_marks::{FrameMarks, ObjectPlanes, ObjectRule};
 use crate::params::MapParams;
 use crate::project::{project, BearingBins, PassConfig, PassOutput, PixelCounts, RowScratch};
 use crate::projector::{FrameFactors, Projector};
@@ -183,19 +183,17 @@ impl Mapper {
         self.origin = r.origin;
         self.floors = r.floors;
         // Counted under this instance's rule, whatever the one that wrote the snapshot used.
+        let rule = ObjectRule {
+            min_frames: self.params.evidence_min_frames,
+            share: self.params.label_share,
+        };
         let objects = self.params.categories.len();
+        // objects, stairs, object frames
+        let frames_ch = channels::FIRST_OBJECT + objects + 1;
         for f in &mut self.floors {
-            let nn = f.n * f.n;
-            // objects, stairs, object frames, ...
-            let (semantic, rest) = f.data[channels::FIRST_OBJECT * nn..].split_at_mut(objects * nn);
-            let planes = ObjectPlanes {
-                objects: semantic,
-                frames: &mut rest[nn..][..nn],
-                counted: &mut [],
-                min_frames: self.params.evidence_min_frames,
-                share: self.params.label_share,
-            };
-            let counts: Vec<u32> = (0..objects).map(|k| planes.recount(k)).collect();
+            let counts: Vec<u32> = (0..objects)
+                .map(|k| rule.count_cells(f.plane(channels::FIRST_OBJECT + k), f.plane(frames_ch)))
+                .collect();
             f.evidence_cells[..objects].copy_from_slice(&counts);
         }
         self.current = r.current;
@@ -353,8 +351,10 @@ impl Mapper {
             objects: &mut out.semantic[..objects_len],
             frames: object_frames,
             counted: &mut floor.evidence_cells[..p.categories.len()],
-            min_frames: p.evidence_min_frames,
-            share: p.label_share,
+            rule: ObjectRule {
+                min_frames: p.evidence_min_frames,
+                share: p.label_share,
+            },
         });
         if let Some(h) = mfnp_shared::msg::stair_height_m(out.near_stair_top) {
             let top = floor.height_m + h;
