@@ -43,6 +43,8 @@ pub fn nav_params(cfg: &Config) -> NavParams {
     p.discrete.approach_stop_cells = cfg.planner.approach_stop_m / res;
     p.pursuit.stop_radius_cells = cfg.planner.stop_radius_m / res;
     p.pursuit.cell_size_m = res;
+    p.stuck.window_s = cfg.planner.stuck_window_s;
+    p.stuck.min_progress_m = cfg.planner.stuck_min_progress_m;
     p
 }
 

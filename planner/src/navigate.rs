@@ -169,7 +169,7 @@ impl Navigator {
     /// New goal: the committed heading and any stuck give-up no longer apply.
     pub fn new_goal(&mut self) {
         self.policy.reset();
-        self.stuck.reset();
+        self.stuck.new_goal();
     }
 
     /// Real-time stuck detections so far.

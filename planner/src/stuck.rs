@@ -4,7 +4,8 @@
 //! walking robot has no such event: it keeps trotting against a chair leg that the map does not
 //! show. This monitor compares what the planner asked for with what the pose did over a window:
 //! forward commands held for `window_s` with less than `min_progress_m` of displacement mean
-//! stuck, and so is a pursuit that keeps its translation suppressed (`blocked`: every way on
+//! stuck (four of five ticks of the window are enough: the pursuit dips for a tick or two when it
+//! re-plans), and so is a pursuit that keeps its translation suppressed (`blocked`: every way on
 //! is into a blocked cell) for a whole window, which would otherwise hold the dog still for
 //! good. Then it asks the caller to mark a block ahead as blocked (the re-planned field goes
 //! around it), backs off if the cells behind are free, turns away (alternating sides), and
@@ -95,10 +96,23 @@ impl StuckMonitor {
         }
     }
 
-    /// New goal: forget the history and any give-up.
+    /// New episode: forget everything.
     pub fn reset(&mut self) {
         self.samples.clear();
         self.phase = Phase::Tracking;
+        self.escapes = 0;
+        self.escape_at = None;
+    }
+
+    /// New goal: forget a give-up and the escapes counted, so the new goal gets its own tries.
+    /// The history stays: a dog pinned against something the map does not show is pinned
+    /// whichever goal it pushes for, and the decider re-decides every few seconds, so
+    /// forgetting here could push on for a second window or for good. An escape under way
+    /// finishes: it is a short manoeuvre away from the obstacle.
+    pub fn new_goal(&mut self) {
+        if self.phase == Phase::GaveUp {
+            self.phase = Phase::Tracking;
+        }
         self.escapes = 0;
         self.escape_at = None;
     }
@@ -179,8 +193,11 @@ impl StuckMonitor {
                 }
                 let (t0, x0, y0, _) = self.samples[0];
                 let full = now_ns.saturating_sub(t0) >= window;
-                let all_asked = self.samples.iter().all(|s| s.3);
-                if full && all_asked && (x - x0).hypot(y - y0) < p.min_progress_m {
+                // Mostly asked, not all: the pursuit slows for a tick or two as it re-plans or
+                // bends its heading, and each dip used to restart the window.
+                let asked_n = self.samples.iter().filter(|s| s.3).count();
+                let mostly_asked = asked_n * 5 >= self.samples.len() * 4;
+                if full && mostly_asked && (x - x0).hypot(y - y0) < p.min_progress_m {
                     self.detections += 1;
                     self.escapes += 1;
                     self.escape_at = Some((x, y));

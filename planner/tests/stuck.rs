@@ -90,6 +90,74 @@ fn pinned_robot_backs_off_turns_and_resumes() {
     assert!(rest[turning.len()..].iter().any(|o| o.cmd == forward()));
 }
 
+/// Ticks from the start until the first detection, with the robot pinned and `cmd(tick)`
+/// commanded; `goal_every` ticks a new goal arrives.
+fn ticks_to_detection(cmd: impl Fn(usize) -> VelocityCommand, goal_every: usize) -> usize {
+    let mut m = StuckMonitor::default();
+    let mut t = 0;
+    for i in 0..1000 {
+        t += 20 * MS;
+        if goal_every > 0 && i > 0 && i % goal_every == 0 {
+            m.new_goal();
+        }
+        if m.step(t, 2.0, 2.0, cmd(i), || true, true).mark_ahead {
+            return i;
+        }
+    }
+    panic!("never detected");
+}
+
+#[test]
+fn new_goals_do_not_restart_the_window() {
+    // The decider re-decides every 1.5 s while the dog pushes against a glass door: still
+    // detected one window after the push began, not never.
+    let window_ticks = (StuckParams::default().window_s / 0.02).round() as usize;
+    let n = ticks_to_detection(|_| forward(), 75);
+    assert!(
+        n >= window_ticks - 2 && n <= window_ticks + 5,
+        "detected after {n} ticks"
+    );
+}
+
+#[test]
+fn a_slow_tick_now_and_then_does_not_restart_the_window() {
+    // One tick in ten below the monitor's speed (the pursuit re-planning): detected as if
+    // every tick had pushed. A push that is mostly slow is not a push.
+    let window_ticks = (StuckParams::default().window_s / 0.02).round() as usize;
+    let dip = |i: usize| VelocityCommand {
+        vx: if i % 10 == 9 { 0.05 } else { 0.5 },
+        ..VelocityCommand::default()
+    };
+    let n = ticks_to_detection(dip, 0);
+    assert!(
+        n >= window_ticks - 2 && n <= window_ticks + 5,
+        "detected after {n} ticks"
+    );
+    let mut m = StuckMonitor::default();
+    let mut t = 0;
+    for i in 0..1000 {
+        t += 20 * MS;
+        let slow = VelocityCommand {
+            vx: if i % 2 == 0 { 0.05 } else { 0.5 },
+            ..VelocityCommand::default()
+        };
+        assert!(!m.step(t, 2.0, 2.0, slow, || true, true).mark_ahead);
+    }
+}
+
+#[test]
+fn a_new_goal_lifts_a_give_up() {
+    let mut m = StuckMonitor::default();
+    let mut t = 0;
+    while m.phase() != Phase::GaveUp {
+        run_pinned(&mut m, &mut t, 50, 2.0, 2.0);
+        assert!(t < 60_000 * MS, "never gave up");
+    }
+    m.new_goal();
+    assert_eq!(m.phase(), Phase::Tracking);
+    assert_eq!(run_pinned(&mut m, &mut t, 1, 2.0, 2.0)[0].cmd, forward());
+}
+
 #[test]
 fn held_blocked_for_a_window_escapes_too() {
     let p = StuckParams::default();

@@ -13,6 +13,7 @@ use mfnp_sim::go1_emulator::Faults;
 
 use super::probe::{self, Usage};
 use super::proxy::{Proxy, WireTotals};
+use super::pushing::{pushing, PUSH_VX};
 use super::report::Check;
 
 /// Output counters, advanced by [`Observer::poll`].
@@ -22,6 +23,9 @@ struct Flow {
     goals: u64,
     summaries: u64,
     last_summary: Option<MapSummary>,
+    /// Decisions seen (goal epoch or kind changed).
+    goal_changes: u64,
+    last_goal: Option<(u32, u8)>,
 }
 
 pub struct Observer {
@@ -66,8 +70,13 @@ impl Observer {
         while self.cmds.next().is_some() {
             self.flow.cmds += 1;
         }
-        while self.goals.next().is_some() {
+        while let Some(g) = self.goals.next() {
             self.flow.goals += 1;
+            let key = (g.epoch, g.kind);
+            if self.flow.last_goal.is_some_and(|k| k != key) {
+                self.flow.goal_changes += 1;
+            }
+            self.flow.last_goal = Some(key);
         }
         while let Some(s) = self.summaries.next() {
             self.flow.summaries += 1;
@@ -273,6 +282,69 @@ impl Observer {
                 "driver sent {rate:.0}/s under faults; robot sent {} datagrams; after the faults the link {}",
                 r1 - r0,
                 if flowing { "carried on" } else { "did not recover in 5 s" }
+            ),
+        )]
+    }
+
+    /// Hold the dog's forward motion on the wire (an obstacle the map does not show) until the
+    /// planner has given up pushing once, or `max_hold`. The planner's stuck monitor must stop
+    /// pushing after about one `window_s` without progress and escape (back off, turn), and the
+    /// dog must drive forward again once the hold is lifted.
+    pub fn forward_held(
+        &mut self,
+        window_s: f64,
+        max_hold: Duration,
+        slot: Duration,
+        t0: Instant,
+    ) -> Vec<Check> {
+        let started = Instant::now();
+        let at = secs(t0);
+        let from = now_ns();
+        let held0 = self.proxy().totals().held_forward;
+        let changes0 = self.flow.goal_changes;
+        // A run counts as given up only once it lasted most of a window: shorter pauses are the
+        // pursuit turning to its path, not the stuck monitor.
+        let min_run = 0.9 * window_s;
+        let hold = &self.proxy().hold_forward;
+        hold.store(true, std::sync::atomic::Ordering::Relaxed);
+        let escaped = self.observe_until(max_hold, |s| {
+            pushing(&s.proxy().since(from), min_run).given_up > 0
+        });
+        let p = pushing(&self.proxy().since(from), min_run);
+        let released = now_ns();
+        let hold = &self.proxy().hold_forward;
+        hold.store(false, std::sync::atomic::Ordering::Relaxed);
+        let held = self.proxy().totals().held_forward - held0;
+        let decisions = self.flow.goal_changes - changes0;
+        let resumed = self.observe_until(Duration::from_secs(8), |s| {
+            s.proxy()
+                .since(released)
+                .iter()
+                .any(|x| x.valid && x.vx >= 2.0 * PUSH_VX)
+        });
+        let after = secs_since(released);
+        self.observe_rest_of(slot, started);
+        let bound = window_s + 1.5;
+        vec![Check::new(
+            at,
+            "forward motion held on the wire (an obstacle the map does not show): the planner stops pushing within a stuck window, escapes, and drives on once it is lifted",
+            escaped && p.longest_s <= bound && resumed,
+            format!(
+                "held {:.1} s, {held} commands lost their forward velocity, {decisions} new goals; longest push {:.2} s (limit {bound:.1} s); {}; forward again {}",
+                (released - from) as f64 / 1e9,
+                p.longest_s,
+                if escaped {
+                    "the planner gave the push up".to_string()
+                } else if p.pushing == 0 {
+                    "no forward command during the hold: nothing to hold".to_string()
+                } else {
+                    "the planner never gave a push up".to_string()
+                },
+                if resumed {
+                    format!("{after:.2} s after the hold")
+                } else {
+                    "not within 8 s of the hold".to_string()
+                }
             ),
         )]
     }

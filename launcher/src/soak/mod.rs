@@ -4,13 +4,14 @@
 //! and the real dog (hardware-in-the-loop; the camera source then comes from the config).
 //!
 //! The schedule, scaled to the duration: a warm-up, then one event after another (SIGKILL of each
-//! process, a 1.5 s perception stall, the LLM slow / down / answering garbage, UDP loss,
+//! process, the dog's forward motion held on the wire, a 1.5 s perception stall, the LLM slow / down / answering garbage, UDP loss,
 //! duplication, corruption and reordering both ways), then a quiet tail over which memory and file
 //! descriptors are compared. Exit status 0 only if every check passed.
 
 mod checks;
 mod probe;
 mod proxy;
+mod pushing;
 mod report;
 
 use std::net::{SocketAddr, UdpSocket};
@@ -132,7 +133,15 @@ pub fn soak_command(args: &[String]) -> Result<(), String> {
     );
     let mut obs = Observer::new(&cfg, marker, proxy)?;
     let mut report = Report::new(&o.duration, o.robot, llm.is_some());
-    let result = run_schedule(&mut obs, &mut report, llm.as_ref(), &o, &shutdown);
+    let stuck_window_s = f64::from(cfg.planner.stuck_window_s);
+    let result = run_schedule(
+        &mut obs,
+        &mut report,
+        llm.as_ref(),
+        &o,
+        stuck_window_s,
+        &shutdown,
+    );
     shutdown.request();
     let graph_result = graph.join();
     let stats = obs.finish();
@@ -161,12 +170,13 @@ fn run_schedule(
     report: &mut Report,
     llm: Option<&FakeServer>,
     o: &Options,
+    stuck_window_s: f64,
     shutdown: &Shutdown,
 ) -> Result<(), String> {
     let total = o.duration.as_secs_f64();
     let warmup = Duration::from_secs_f64((total * 0.15).max(15.0));
     let tail = Duration::from_secs_f64((total * 0.25).max(20.0));
-    let events = 11.0;
+    let events = 12.0;
     let slot = Duration::from_secs_f64(
         ((total - warmup.as_secs_f64() - tail.as_secs_f64()) / events).max(4.0),
     );
@@ -181,7 +191,17 @@ fn run_schedule(
         seed: o.seed,
     };
     // The mapper first, while its floors are the soak's; perception's restart starts a new one.
-    for name in ["mapper", "planner", "decider", "go1-driver"] {
+    for name in ["mapper", "planner"] {
+        if shutdown.requested() {
+            break;
+        }
+        report.add_all(obs.kill_and_recover(name, slot, t0));
+    }
+    // Early, like the planner kill: it needs a dog still exploring (one that found its target
+    // stands, and there is no forward motion to hold).
+    let max_hold = Duration::from_secs_f64(3.0 * stuck_window_s + 2.0);
+    report.add_all(obs.forward_held(stuck_window_s, max_hold, slot, t0));
+    for name in ["decider", "go1-driver"] {
         if shutdown.requested() {
             break;
         }

@@ -1,7 +1,10 @@
 //! The fault proxy: sits on the wire between the go1-driver and the robot (the simulator's Go1
 //! emulator here, the real dog in hardware-in-the-loop), forwards both ways with scheduled loss,
 //! duplication, corruption and reordering, and watches what the driver sends: every datagram's
-//! arrival time and the velocity it commands, before any fault is applied.
+//! arrival time and the velocity it commands, before any fault is applied. It can also hold
+//! the dog's forward motion (`hold_forward`): forward velocity is taken out of the commands on
+//! their way to the robot, as a glass door or a chair leg the map does not show would hold it.
+//! That only ever removes motion, so it is as safe on the real dog as on the emulator.
 
 use std::collections::VecDeque;
 use std::net::{SocketAddr, UdpSocket};
@@ -10,7 +13,7 @@ use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 use std::time::Duration;
 
-use mfnp_go1_driver::protocol::HighCmd;
+use mfnp_go1_driver::protocol::{HighCmd, HIGH_CMD_LEN};
 use mfnp_shared::runtime::now_ns;
 use mfnp_sim::go1_emulator::{Faults, Outbox};
 
@@ -23,6 +26,8 @@ pub struct Seen {
     /// Decoded and commanding motion (any velocity or yaw rate above 1 mm/s or 1 mrad/s).
     pub moving: bool,
     pub valid: bool,
+    /// Forward velocity commanded, m/s (0 when not decoded).
+    pub vx: f32,
 }
 
 /// What crossed the wire, counted since the start.
@@ -34,6 +39,8 @@ pub struct WireTotals {
     /// Largest gap between two driver datagrams.
     pub max_gap_ns: u64,
     pub gaps_over_20ms: u64,
+    /// Commands whose forward velocity the proxy took out (`hold_forward`).
+    pub held_forward: u64,
 }
 
 #[derive(Default)]
@@ -48,6 +55,8 @@ pub struct Proxy {
     pub stats: Arc<Mutex<WireStats>>,
     pub to_robot_faults: Arc<Mutex<Faults>>,
     pub to_driver_faults: Arc<Mutex<Faults>>,
+    /// While set, forward velocity is taken out of the driver's commands.
+    pub hold_forward: Arc<AtomicBool>,
     /// Gaps are not counted before this time (the driver is being killed and restarted).
     pub ignore_gaps_until_ns: Arc<AtomicU64>,
     stop: Arc<AtomicBool>,
@@ -72,6 +81,7 @@ impl Proxy {
         let to_robot_faults = Arc::new(Mutex::new(Faults::default()));
         let to_driver_faults = Arc::new(Mutex::new(Faults::default()));
         let ignore = Arc::new(AtomicU64::new(0));
+        let hold_forward = Arc::new(AtomicBool::new(false));
         let stop = Arc::new(AtomicBool::new(false));
         let driver_addr: Arc<Mutex<Option<SocketAddr>>> = Arc::new(Mutex::new(None));
         let mut threads = Vec::new();
@@ -80,15 +90,16 @@ impl Proxy {
                 driver_sock.try_clone().map_err(|e| e.to_string())?,
                 robot_sock.try_clone().map_err(|e| e.to_string())?,
             );
-            let (stats, faults, ignore, stop, daddr) = (
-                stats.clone(),
-                to_robot_faults.clone(),
-                ignore.clone(),
-                stop.clone(),
-                driver_addr.clone(),
-            );
+            let taps = DriverTaps {
+                stats: stats.clone(),
+                faults: to_robot_faults.clone(),
+                ignore_until: ignore.clone(),
+                hold_forward: hold_forward.clone(),
+                stop: stop.clone(),
+                driver_addr: driver_addr.clone(),
+            };
             threads.push(std::thread::spawn(move || {
-                driver_to_robot(&ds, &rs, robot, &stats, &faults, &ignore, &stop, &daddr)
+                driver_to_robot(&ds, &rs, robot, &taps)
             }));
         }
         {
@@ -107,6 +118,7 @@ impl Proxy {
             stats,
             to_robot_faults,
             to_driver_faults,
+            hold_forward,
             ignore_gaps_until_ns: ignore,
             stop,
             threads,
@@ -151,25 +163,36 @@ fn faults_now(m: &Mutex<Faults>) -> Faults {
     m.lock().map(|f| f.clone()).unwrap_or_default()
 }
 
-#[allow(clippy::too_many_arguments)]
-fn driver_to_robot(
-    from: &UdpSocket,
-    to: &UdpSocket,
-    robot: SocketAddr,
-    stats: &Mutex<WireStats>,
-    faults: &Mutex<Faults>,
-    ignore_until: &AtomicU64,
-    stop: &AtomicBool,
-    driver_addr: &Mutex<Option<SocketAddr>>,
-) {
+/// What the driver-to-robot thread shares with the proxy's owner.
+struct DriverTaps {
+    stats: Arc<Mutex<WireStats>>,
+    faults: Arc<Mutex<Faults>>,
+    ignore_until: Arc<AtomicU64>,
+    hold_forward: Arc<AtomicBool>,
+    stop: Arc<AtomicBool>,
+    driver_addr: Arc<Mutex<Option<SocketAddr>>>,
+}
+
+/// The command re-encoded (same CRC form) with its forward velocity taken out; None when it
+/// does not decode or does not go forward (then it is forwarded as it came).
+pub fn without_forward(bytes: &[u8]) -> Option<[u8; HIGH_CMD_LEN]> {
+    let d = HighCmd::decode(bytes).ok()?;
+    (d.cmd.velocity[0] > 0.0).then(|| {
+        let mut cmd = d.cmd;
+        cmd.velocity[0] = 0.0;
+        cmd.encode_with(d.crc_form)
+    })
+}
+
+fn driver_to_robot(from: &UdpSocket, to: &UdpSocket, robot: SocketAddr, taps: &DriverTaps) {
     let mut buf = [0u8; 2048];
     let (mut out, mut tick, mut last) = (Outbox::default(), 0u64, 0u64);
-    while !stop.load(Ordering::Relaxed) {
+    while !taps.stop.load(Ordering::Relaxed) {
         let Ok((n, src)) = from.recv_from(&mut buf) else {
             continue;
         };
         let t = now_ns();
-        if let Ok(mut d) = driver_addr.lock() {
+        if let Ok(mut d) = taps.driver_addr.lock() {
             *d = Some(src);
         }
         let decoded = HighCmd::decode(&buf[..n]).ok();
@@ -177,12 +200,18 @@ fn driver_to_robot(
             let c = &d.cmd;
             c.velocity[0].abs() > 1e-3 || c.velocity[1].abs() > 1e-3 || c.yaw_speed.abs() > 1e-3
         });
-        if let Ok(mut s) = stats.lock() {
+        let held = taps
+            .hold_forward
+            .load(Ordering::Relaxed)
+            .then(|| without_forward(&buf[..n]))
+            .flatten();
+        if let Ok(mut s) = taps.stats.lock() {
             s.totals.from_driver += 1;
+            s.totals.held_forward += u64::from(held.is_some());
             if decoded.is_none() {
                 s.totals.undecodable_from_driver += 1;
             }
-            let ignored = t < ignore_until.load(Ordering::Relaxed);
+            let ignored = t < taps.ignore_until.load(Ordering::Relaxed);
             if last > 0 && !ignored {
                 let gap = t - last;
                 if gap > 20_000_000 {
@@ -197,11 +226,13 @@ fn driver_to_robot(
                 t_ns: t,
                 moving,
                 valid: decoded.is_some(),
+                vx: decoded.as_ref().map_or(0.0, |d| d.cmd.velocity[0]),
             });
         }
         last = t;
         tick += 1;
-        out.send(to, robot, &buf[..n], &faults_now(faults), tick);
+        let bytes = held.as_ref().map_or(&buf[..n], |h| &h[..]);
+        out.send(to, robot, bytes, &faults_now(&taps.faults), tick);
     }
 }
 
@@ -233,5 +264,40 @@ fn robot_to_driver(
             &faults_now(faults),
             tick.wrapping_add(1 << 40),
         );
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::without_forward;
+    use mfnp_go1_driver::protocol::{CrcForm, HighCmd};
+
+    fn cmd(vx: f32) -> HighCmd {
+        HighCmd {
+            mode: 2,
+            velocity: [vx, 0.1],
+            yaw_speed: 0.3,
+            ..HighCmd::default()
+        }
+    }
+
+    #[test]
+    fn forward_is_taken_out_and_the_rest_kept_in_the_same_crc_form() {
+        for form in [CrcForm::Plain, CrcForm::Encrypted] {
+            let held = without_forward(&cmd(0.4).encode_with(form)).expect("goes forward");
+            let d = HighCmd::decode(&held).expect("still a valid command");
+            assert_eq!(d.crc_form, form);
+            assert_eq!(d.cmd, cmd(0.0));
+        }
+    }
+
+    #[test]
+    fn backing_off_turning_and_garbage_pass_as_they_came() {
+        assert!(without_forward(&cmd(-0.15).encode()).is_none());
+        assert!(without_forward(&cmd(0.0).encode()).is_none());
+        let mut bad = cmd(0.4).encode();
+        bad[30] ^= 0x5A;
+        assert!(without_forward(&bad).is_none());
+        assert!(without_forward(&[1, 2, 3]).is_none());
     }
 }

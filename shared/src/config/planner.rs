@@ -51,6 +51,12 @@ pub struct PlannerConfig {
     /// headings of the 30 degree lattice; without this the agent walks away and back for the
     /// rest of the episode (val 00277). Off = the inflated map alone.
     pub body_step: bool,
+    /// Real time: forward commands held this long with less than `stuck_min_progress_m` of
+    /// displacement mean the dog is stuck (against something the map does not show): mark the
+    /// cells ahead, back off, turn away (`planner/src/stuck.rs`). Slippery floors or a slow
+    /// pose source may want it longer; the soak's held-forward check reads it.
+    pub stuck_window_s: f32,
+    pub stuck_min_progress_m: f32,
     /// Velocity limits (trot); the stair gait limits are the Go1's own.
     pub max_vx: f32,
     pub max_vy: f32,
@@ -74,6 +80,8 @@ impl Default for PlannerConfig {
             stall_stop_m: 0.5,
             approach_stop_m: 1.05,
             body_step: true,
+            stuck_window_s: 2.0,
+            stuck_min_progress_m: 0.1,
             max_vx: 0.6,
             max_vy: 0.3,
             max_yaw_rate: 1.2,
@@ -134,6 +142,18 @@ impl PlannerConfig {
             self.approach_stop_m as f64,
             0.0,
             2.0,
+        );
+        p.range(
+            "planner.stuck_window_s",
+            self.stuck_window_s as f64,
+            0.5,
+            60.0,
+        );
+        p.range(
+            "planner.stuck_min_progress_m",
+            self.stuck_min_progress_m as f64,
+            0.01,
+            1.0,
         );
         p.range("planner.max_vx", self.max_vx as f64, 0.0, 1.5);
         p.range("planner.max_vy", self.max_vy as f64, 0.0, 1.0);
