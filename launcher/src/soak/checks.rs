@@ -305,15 +305,13 @@ impl Observer {
         // A run counts as given up only once it lasted most of a window: shorter pauses are the
         // pursuit turning to its path, not the stuck monitor.
         let min_run = 0.9 * window_s;
-        let hold = &self.proxy().hold_forward;
-        hold.store(true, std::sync::atomic::Ordering::Relaxed);
+        self.proxy().hold_forward(true);
         let escaped = self.observe_until(max_hold, |s| {
             pushing(&s.proxy().since(from), min_run).given_up > 0
         });
         let p = pushing(&self.proxy().since(from), min_run);
         let released = now_ns();
-        let hold = &self.proxy().hold_forward;
-        hold.store(false, std::sync::atomic::Ordering::Relaxed);
+        self.proxy().hold_forward(false);
         let held = self.proxy().totals().held_forward - held0;
         let decisions = self.flow.goal_changes - changes0;
         let resumed = self.observe_until(Duration::from_secs(8), |s| {

@@ -4,9 +4,10 @@
 //! and the real dog (hardware-in-the-loop; the camera source then comes from the config).
 //!
 //! The schedule, scaled to the duration: a warm-up, then one event after another (SIGKILL of each
-//! process, the dog's forward motion held on the wire, a 1.5 s perception stall, the LLM slow / down / answering garbage, UDP loss,
-//! duplication, corruption and reordering both ways), then a quiet tail over which memory and file
-//! descriptors are compared. Exit status 0 only if every check passed.
+//! process, the dog's forward motion held on the wire, a 1.5 s perception stall, the LLM slow /
+//! down / answering garbage, UDP loss, duplication, corruption and reordering both ways), then a
+//! quiet tail over which memory and file descriptors are compared. Exit status 0 only if every
+//! check passed.
 
 mod checks;
 mod probe;

@@ -13,7 +13,7 @@ use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 use std::time::Duration;
 
-use mfnp_go1_driver::protocol::{HighCmd, HIGH_CMD_LEN};
+use mfnp_go1_driver::protocol::{DecodedCmd, HighCmd, HIGH_CMD_LEN};
 use mfnp_shared::runtime::now_ns;
 use mfnp_sim::go1_emulator::{Faults, Outbox};
 
@@ -56,7 +56,7 @@ pub struct Proxy {
     pub to_robot_faults: Arc<Mutex<Faults>>,
     pub to_driver_faults: Arc<Mutex<Faults>>,
     /// While set, forward velocity is taken out of the driver's commands.
-    pub hold_forward: Arc<AtomicBool>,
+    holding: Arc<AtomicBool>,
     /// Gaps are not counted before this time (the driver is being killed and restarted).
     pub ignore_gaps_until_ns: Arc<AtomicU64>,
     stop: Arc<AtomicBool>,
@@ -118,7 +118,7 @@ impl Proxy {
             stats,
             to_robot_faults,
             to_driver_faults,
-            hold_forward,
+            holding: hold_forward,
             ignore_gaps_until_ns: ignore,
             stop,
             threads,
@@ -131,6 +131,11 @@ impl Proxy {
                 *g = f.clone();
             }
         }
+    }
+
+    /// Start or end holding the dog's forward motion.
+    pub fn hold_forward(&self, on: bool) {
+        self.holding.store(on, Ordering::Relaxed);
     }
 
     pub fn totals(&self) -> WireTotals {
@@ -174,9 +179,8 @@ struct DriverTaps {
 }
 
 /// The command re-encoded (same CRC form) with its forward velocity taken out; None when it
-/// does not decode or does not go forward (then it is forwarded as it came).
-pub fn without_forward(bytes: &[u8]) -> Option<[u8; HIGH_CMD_LEN]> {
-    let d = HighCmd::decode(bytes).ok()?;
+/// does not go forward (then it is forwarded as it came, as is one that does not decode).
+pub fn without_forward(d: &DecodedCmd<HighCmd>) -> Option<[u8; HIGH_CMD_LEN]> {
     (d.cmd.velocity[0] > 0.0).then(|| {
         let mut cmd = d.cmd;
         cmd.velocity[0] = 0.0;
@@ -200,11 +204,10 @@ fn driver_to_robot(from: &UdpSocket, to: &UdpSocket, robot: SocketAddr, taps: &D
             let c = &d.cmd;
             c.velocity[0].abs() > 1e-3 || c.velocity[1].abs() > 1e-3 || c.yaw_speed.abs() > 1e-3
         });
-        let held = taps
-            .hold_forward
-            .load(Ordering::Relaxed)
-            .then(|| without_forward(&buf[..n]))
-            .flatten();
+        let held = decoded
+            .as_ref()
+            .filter(|_| taps.hold_forward.load(Ordering::Relaxed))
+            .and_then(without_forward);
         if let Ok(mut s) = taps.stats.lock() {
             s.totals.from_driver += 1;
             s.totals.held_forward += u64::from(held.is_some());
@@ -270,7 +273,12 @@ fn robot_to_driver(
 #[cfg(test)]
 mod tests {
     use super::without_forward;
-    use mfnp_go1_driver::protocol::{CrcForm, HighCmd};
+    use mfnp_go1_driver::protocol::{CrcForm, HighCmd, HIGH_CMD_LEN};
+
+    /// What the proxy sends on for these bytes while holding: None = as they came.
+    fn held(bytes: &[u8]) -> Option<[u8; HIGH_CMD_LEN]> {
+        without_forward(&HighCmd::decode(bytes).ok()?)
+    }
 
     fn cmd(vx: f32) -> HighCmd {
         HighCmd {
@@ -284,8 +292,8 @@ mod tests {
     #[test]
     fn forward_is_taken_out_and_the_rest_kept_in_the_same_crc_form() {
         for form in [CrcForm::Plain, CrcForm::Encrypted] {
-            let held = without_forward(&cmd(0.4).encode_with(form)).expect("goes forward");
-            let d = HighCmd::decode(&held).expect("still a valid command");
+            let out = held(&cmd(0.4).encode_with(form)).expect("goes forward");
+            let d = HighCmd::decode(&out).expect("still a valid command");
             assert_eq!(d.crc_form, form);
             assert_eq!(d.cmd, cmd(0.0));
         }
@@ -293,11 +301,11 @@ mod tests {
 
     #[test]
     fn backing_off_turning_and_garbage_pass_as_they_came() {
-        assert!(without_forward(&cmd(-0.15).encode()).is_none());
-        assert!(without_forward(&cmd(0.0).encode()).is_none());
+        assert!(held(&cmd(-0.15).encode()).is_none());
+        assert!(held(&cmd(0.0).encode()).is_none());
         let mut bad = cmd(0.4).encode();
         bad[30] ^= 0x5A;
-        assert!(without_forward(&bad).is_none());
-        assert!(without_forward(&[1, 2, 3]).is_none());
+        assert!(held(&bad).is_none());
+        assert!(held(&[1, 2, 3]).is_none());
     }
 }
