@@ -282,7 +282,12 @@ pub fn generate(name: &str, seeds: Range<u64>, per_building: usize) -> EpisodeSe
 }
 
 /// The named sets: `val-mini`, `val`, `tune` (first 40 tuning buildings) or `START..END`.
+/// `name` may pick episodes out of a set by number: `val:192,196` is val's episodes 00192 and
+/// 00196, in that order (re-running the episodes a table lost). An unknown number is `None`.
 pub fn named_set(name: &str) -> Option<EpisodeSet> {
+    if let Some((base, picks)) = name.split_once(':') {
+        return pick_episodes(named_set(base)?, picks);
+    }
     match name {
         "val-mini" => Some(generate(
             "val-mini-v1",
@@ -299,6 +304,22 @@ pub fn named_set(name: &str) -> Option<EpisodeSet> {
     }
 }
 
+fn pick_episodes(mut set: EpisodeSet, picks: &str) -> Option<EpisodeSet> {
+    let mut chosen = Vec::new();
+    for p in picks.split(',') {
+        let n: usize = p.trim().parse().ok()?;
+        let suffix = format!("/{n:05}");
+        chosen.push(
+            set.episodes
+                .iter()
+                .find(|e| e.episode_id.ends_with(&suffix))?
+                .clone(),
+        );
+    }
+    set.episodes = chosen;
+    Some(set)
+}
+
 impl EpisodeSet {
     pub fn other_floor_share(&self) -> f32 {
         let n = self
@@ -313,6 +334,18 @@ impl EpisodeSet {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn episodes_are_picked_by_number() {
+        let all = named_set("val-mini").unwrap();
+        let s = named_set("val-mini:7,2").unwrap();
+        assert_eq!(s.episodes.len(), 2);
+        assert_eq!(s.episodes[0].episode_id, all.episodes[7].episode_id);
+        assert_eq!(s.episodes[1].episode_id, all.episodes[2].episode_id);
+        assert!(named_set("val-mini:9999").is_none());
+        assert!(named_set("val-mini:x").is_none());
+        assert!(named_set("nope:1").is_none());
+    }
 
     #[test]
     fn val_mini_meets_the_spec() {

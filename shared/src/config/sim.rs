@@ -50,14 +50,24 @@ impl Default for SimConfig {
 
 impl SimConfig {
     pub(super) fn check(&self, p: &mut Problems) {
-        let e = self.episodes.as_str();
+        // `SET:N,N` picks episodes of SET by number (the numbers are checked when the set is built).
+        let (e, picks) = match self.episodes.split_once(':') {
+            Some((set, picks)) => (set, Some(picks)),
+            None => (self.episodes.as_str(), None),
+        };
+        if picks.is_some_and(|p| p.split(',').any(|n| n.trim().parse::<u32>().is_err())) {
+            p.add(
+                "sim.episodes",
+                "after SET: must come episode numbers separated by commas",
+            );
+        }
         let range_ok = e.split_once("..").is_some_and(
             |(a, b)| matches!((a.parse::<u64>(), b.parse::<u64>()), (Ok(a), Ok(b)) if a < b),
         );
         if !matches!(e, "val-mini" | "val" | "tune") && !range_ok {
             p.add(
                 "sim.episodes",
-                "must be val-mini, val, tune or START..END with START < END",
+                "must be val-mini, val, tune or START..END with START < END, optionally :N,N,...",
             );
         }
         if self.stride == 0 {
