@@ -13,9 +13,9 @@ use std::time::Duration;
 
 use mfnp_shared::config::{Config, RunMode};
 use mfnp_shared::msg::{
-    LocalMap, NavCmd, NavGoal, RobotState, CH_EXPLORED, CH_OBSTACLE, CMD_DISCRETE, CMD_STAND,
-    CMD_VELOCITY, GAIT_STAIRS, GAIT_TROT, GOAL_NONE, GOAL_STAIRS_ENTRY, GOAL_STAIRS_TRAVERSE,
-    GOAL_STOP, LINK_OK, MODE_WALK,
+    LocalMap, NavCmd, NavGoal, RobotState, CH_EXPLORED, CH_OBSTACLE, CH_TAG_OBJECT_FRAMES,
+    CMD_DISCRETE, CMD_STAND, CMD_VELOCITY, GAIT_STAIRS, GAIT_TROT, GOAL_NONE, GOAL_STAIRS_ENTRY,
+    GOAL_STAIRS_TRAVERSE, GOAL_STOP, LINK_OK, MODE_WALK,
 };
 use mfnp_shared::runtime::{
     create_node, ms_to_ns, now_ns, Inlet, LatencyHistogram, Outlet, Profiler, Shutdown, Systemd,
@@ -45,6 +45,7 @@ pub fn nav_params(cfg: &Config) -> NavParams {
     p.pursuit.cell_size_m = res;
     p.stuck.window_s = cfg.planner.stuck_window_s;
     p.stuck.min_progress_m = cfg.planner.stuck_min_progress_m;
+    p.stop_in_sight = cfg.planner.stop_in_sight;
     p
 }
 
@@ -94,6 +95,9 @@ fn view(map: &LocalMap, goal_kind: u8) -> MapView<'_> {
             .filter(|_| goal_kind != GOAL_STAIRS_TRAVERSE)
             .map(|c| map.channel(c)),
         explored: Some(map.channel(CH_EXPLORED)),
+        object_frames: (0..h.channels as usize)
+            .find(|&c| h.channel_ids[c] == CH_TAG_OBJECT_FRAMES)
+            .map(|c| map.channel(c)),
         rows: h.rows as usize,
         cols: h.cols as usize,
         origin_x: h.origin_x,

@@ -3,12 +3,27 @@
 
 use crate::fmm::FastMarcher;
 use crate::navigate::{GoalSpec, MapView};
+use crate::sight::Sight;
+
+/// A cell the agent can reach and see an object goal from stands in for the goal up to this far
+/// from its point: the view points of ObjectNav lie within 1 m of the object.
+const SIGHT_REACH_M: f32 = 1.0;
+/// An object goal hidden from its whole disc is laid out again this far from its point, the
+/// agent's stop radius (0.25 m) short of [`SIGHT_REACH_M`]: it stops that far from a goal cell.
+const SIGHT_DISC_M: f32 = 0.75;
 
 /// Lays `goal` on the grid as source cells in `mask` (all zero on entry) over the traversible
 /// `trav`: the disc of its radius; for an object goal only its explored free cells (or the
-/// nearest ones); when every cell is blocked, the nearest free cells. Returns false when the
-/// disc misses the map.
-pub(crate) fn lay_goal(mask: &mut [u8], trav: &[u8], map: &MapView, goal: &GoalSpec) -> bool {
+/// nearest ones), and of those, with `sight`, the ones it is in sight from (`keep_in_sight`);
+/// when every cell is blocked, the nearest free cells. Returns false when the disc misses the
+/// map.
+pub(crate) fn lay_goal(
+    mask: &mut [u8],
+    trav: &[u8],
+    map: &MapView,
+    goal: &GoalSpec,
+    sight: Option<&Sight>,
+) -> bool {
     let radius = goal.radius_m.max(map.resolution_m);
     if disc(mask, map, goal.x, goal.y, radius) == 0 {
         let (cx, cy) = map.to_cells(goal.x, goal.y);
@@ -27,6 +42,9 @@ pub(crate) fn lay_goal(mask: &mut [u8], trav: &[u8], map: &MapView, goal: &GoalS
             if !keep_known_goal_cells(mask, known) {
                 nearest_free(mask, known, map, goal.x, goal.y);
             }
+            if let Some(sight) = sight {
+                keep_in_sight(mask, known, map, goal, sight);
+            }
         }
     }
     if !mask.iter().zip(trav).any(|(&g, &t)| g != 0 && t != 0) {
@@ -40,14 +58,18 @@ pub(crate) fn lay_goal(mask: &mut [u8], trav: &[u8], map: &MapView, goal: &GoalS
 }
 
 /// The cell the current field reaches (a finite distance) that is nearest to the goal point, with
-/// its squared distance in cells; `None` when the field reaches nothing.
+/// its squared distance in cells; `None` when the field reaches nothing. With `sight`, the
+/// nearest one the goal is in sight from, where there is one within [`SIGHT_REACH_M`].
 pub(crate) fn nearest_reached(
     fmm: &FastMarcher,
     map: &MapView,
     goal: &GoalSpec,
+    sight: Option<&Sight>,
 ) -> Option<(f32, usize, usize)> {
     let (gx, gy) = map.to_cells(goal.x, goal.y);
+    let reach2 = (SIGHT_REACH_M / map.resolution_m).powi(2);
     let mut best: Option<(f32, usize, usize)> = None;
+    let mut best_seen: Option<(f32, usize, usize)> = None;
     for r in 0..map.rows {
         for c in 0..map.cols {
             if !fmm.distance(r as isize, c as isize).is_finite() {
@@ -58,9 +80,83 @@ pub(crate) fn nearest_reached(
             if best.is_none_or(|b| d2 < b.0) {
                 best = Some((d2, r, c));
             }
+            if d2 <= reach2
+                && best_seen.is_none_or(|b| d2 < b.0)
+                && sight.is_some_and(|s| s.sees((r, c), (gx, gy)))
+            {
+                best_seen = Some((d2, r, c));
+            }
         }
     }
-    best
+    best_seen.or(best)
+}
+
+/// Drops the cells of an object goal's `mask` that the object is hidden from. When that would
+/// leave none, the `known` cells within [`SIGHT_DISC_M`] of the goal point that it is in sight
+/// from stand in; when there are none either, `mask` stays as it was (a map that hides the
+/// object from everywhere near it is more likely wrong than the object).
+fn keep_in_sight(
+    mask: &mut [u8],
+    known: impl Fn(usize) -> bool,
+    map: &MapView,
+    goal: &GoalSpec,
+    sight: &Sight,
+) {
+    let (gx, gy) = map.to_cells(goal.x, goal.y);
+    let cols = map.cols;
+    let sees = |i: usize| sight.sees((i / cols, i % cols), (gx, gy));
+    let (mut seen, mut hidden) = (0usize, 0usize);
+    for (i, &m) in mask.iter().enumerate() {
+        if m != 0 {
+            if sees(i) {
+                seen += 1;
+            } else {
+                hidden += 1;
+            }
+        }
+    }
+    if hidden == 0 {
+        return;
+    }
+    if seen > 0 {
+        for (i, m) in mask.iter_mut().enumerate() {
+            if *m != 0 && !sees(i) {
+                *m = 0;
+            }
+        }
+        tracing::debug!(
+            seen,
+            hidden,
+            "goal cells out of sight of the object dropped"
+        );
+        return;
+    }
+    let rc = SIGHT_DISC_M.max(goal.radius_m) / map.resolution_m;
+    let ((r0, r1), (c0, c1)) = cell_box(map, gx, gy, rc);
+    let within = |r: usize, c: usize| (c as f32 + 0.5 - gx).hypot(r as f32 + 0.5 - gy) <= rc;
+    let ok = |r: usize, c: usize| within(r, c) && known(r * cols + c) && sees(r * cols + c);
+    if !(r0..r1).any(|r| (c0..c1).any(|c| ok(r, c))) {
+        tracing::debug!(
+            hidden,
+            "object hidden from every goal cell near it; goal kept"
+        );
+        return;
+    }
+    mask.fill(0);
+    let mut n = 0;
+    for r in r0..r1 {
+        for c in c0..c1 {
+            if ok(r, c) {
+                mask[r * cols + c] = 1;
+                n += 1;
+            }
+        }
+    }
+    tracing::debug!(
+        hidden,
+        in_sight = n,
+        "object hidden from its goal disc; goal moved into sight"
+    );
 }
 
 /// Keeps only the `known` cells (explored and free) of an object goal's disc, if it has any;

@@ -13,6 +13,7 @@ use crate::local_policy::{
     segment_clear, velocity_command, Action, Decision, DiscreteParams, DiscretePolicy, Pose2,
     PursuitParams, VelocityCommand, VelocityLimits,
 };
+use crate::sight::Sight;
 use crate::stuck::{StuckMonitor, StuckParams};
 
 /// The planner's view of one map window (u8 channels, row-major, rows north, columns east).
@@ -24,6 +25,9 @@ pub struct MapView<'a> {
     pub avoid: Option<&'a [u8]>,
     /// Explored cells (> 0), where known: an object goal is approached over known floor.
     pub explored: Option<&'a [u8]>,
+    /// Frames that gave each cell any object label (the mapper's object frames channel), where
+    /// known: an unlabelled obstacle is structure, which hides an object goal (`sight`).
+    pub object_frames: Option<&'a [u8]>,
     pub rows: usize,
     pub cols: usize,
     pub origin_x: f32,
@@ -74,6 +78,8 @@ pub struct NavParams {
     /// The robot's own radius, cells, for the lockstep step the inflated map refuses (see
     /// `DiscretePolicy::act_with`); 0 = the inflated map alone.
     pub footprint_radius: usize,
+    /// An object goal is stopped at only where no structure hides it (`sight`).
+    pub stop_in_sight: bool,
 }
 
 /// Collision marks this close to the agent are dropped when they make the goal unreachable.
@@ -247,7 +253,8 @@ impl Navigator {
         {
             return false;
         }
-        if !lay_goal(&mut self.goal_mask, &self.trav, map, goal) {
+        let sight = self.sight(map);
+        if !lay_goal(&mut self.goal_mask, &self.trav, map, goal, sight.as_ref()) {
             return false;
         }
         // The local policies only read cells nearer the goal than the agent (the ring ahead and
@@ -419,7 +426,8 @@ impl Navigator {
         {
             return;
         }
-        let Some((d2, r, c)) = nearest_reached(&self.fmm, map, goal) else {
+        let sight = goal.stop_at_goal.then(|| self.sight(map)).flatten();
+        let Some((d2, r, c)) = nearest_reached(&self.fmm, map, goal, sight.as_ref()) else {
             return;
         };
         self.goal_mask.fill(0);
@@ -438,6 +446,14 @@ impl Navigator {
             Sources::Mask(&self.goal_mask),
             opts,
         );
+    }
+
+    /// What hides an object goal on this map, if the sight test is on and the map can tell.
+    fn sight<'m>(&self, map: &MapView<'m>) -> Option<Sight<'m>> {
+        self.params
+            .stop_in_sight
+            .then(|| Sight::of(map, self.params.traversible.obstacle_threshold))
+            .flatten()
     }
 
     fn decide_discrete(&mut self, map: &MapView, goal: &GoalSpec, pose: Pose2) -> Decision {

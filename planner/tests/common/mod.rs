@@ -54,6 +54,7 @@ pub fn open_map(obstacle: &[u8], rows: usize, cols: usize) -> mfnp_planner::navi
         obstacle,
         avoid: None,
         explored: None,
+        object_frames: None,
         rows,
         cols,
         origin_x: 0.0,

@@ -51,6 +51,11 @@ pub struct PlannerConfig {
     /// headings of the 30 degree lattice; without this the agent walks away and back for the
     /// rest of the episode (val 00277). Off = the inflated map alone.
     pub body_step: bool,
+    /// STOP at an object goal only where no structure (an obstacle no frame labelled as an
+    /// object: a wall) lies between the robot and the object, not from the far side of the wall
+    /// it stands against (val 00175, 00192; `planner/src/sight.rs`). Off = anywhere within the
+    /// goal's radius.
+    pub stop_in_sight: bool,
     /// Real time: forward commands held this long with less than `stuck_min_progress_m` of
     /// displacement mean the dog is stuck (against something the map does not show): mark the
     /// cells ahead, back off, turn away (`planner/src/stuck.rs`). Slippery floors or a slow
@@ -80,6 +85,7 @@ impl Default for PlannerConfig {
             stall_stop_m: 0.5,
             approach_stop_m: 1.05,
             body_step: true,
+            stop_in_sight: true,
             stuck_window_s: 2.0,
             stuck_min_progress_m: 0.1,
             max_vx: 0.6,
