@@ -21,7 +21,7 @@ use mfnp_shared::config::Config;
 
 const USAGE: &str = "usage:
   mfnp run [--config FILE] [--prefix P] [--profile DIR]
-  mfnp eval --set val-mini|val|tune|START..END --policy NAME --out DIR [--config FILE] [--jobs N] [--limit N] [--noisy]
+  mfnp eval --set val-mini|val|tune|START..END[:N,N...] --policy NAME --out DIR [--config FILE] [--jobs N] [--limit N] [--noisy]
     policies: oracle random mfnp single-floor mfnp-no-time mfnp-no-objects mfnp-no-explored mfnp-no-llm
   mfnp soak [--config FILE] [--duration SECS] [--out DIR] [--robot IP:PORT] [--seed N]
   mfnp record [--config FILE] [--out FILE.mcap] [--prefix P]

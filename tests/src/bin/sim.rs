@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 const USAGE: &str = "usage:
-  mfnp-sim episodes --set val-mini|val|tune|START..END --out FILE.json
+  mfnp-sim episodes --set val-mini|val|tune|START..END[:N,N...] --out FILE.json
   mfnp-sim eval --set NAME --policy oracle|random --out DIR
   mfnp-sim render-map --seed S [--set NAME --episode ID [--policy oracle|random | --trajectory FILE.jsonl]] --out DIR
   mfnp-sim go1-emulator [--bind HOST:PORT] [--seconds N] [--set NAME]
