@@ -535,5 +535,9 @@ mod tests {
                 "{name}: config {a} cells, library {b}"
             );
         }
+        assert_eq!(
+            nav_params(&Config::default()).stop_in_sight,
+            NavParams::default().stop_in_sight
+        );
     }
 }

@@ -68,7 +68,7 @@ pub struct GoalSpec {
     pub block: Option<(f32, f32, f32)>,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NavParams {
     pub traversible: TraversibleParams,
     pub discrete: DiscreteParams,
@@ -78,8 +78,23 @@ pub struct NavParams {
     /// The robot's own radius, cells, for the lockstep step the inflated map refuses (see
     /// `DiscretePolicy::act_with`); 0 = the inflated map alone.
     pub footprint_radius: usize,
-    /// An object goal is stopped at only where no structure hides it (`sight`).
+    /// An object goal is stopped at only where no structure hides it (`sight`; a map without
+    /// the object frames channel has no sight test either way).
     pub stop_in_sight: bool,
+}
+
+impl Default for NavParams {
+    fn default() -> Self {
+        Self {
+            traversible: TraversibleParams::default(),
+            discrete: DiscreteParams::default(),
+            pursuit: PursuitParams::default(),
+            collision: CollisionParams::default(),
+            stuck: StuckParams::default(),
+            footprint_radius: 0,
+            stop_in_sight: true,
+        }
+    }
 }
 
 /// Collision marks this close to the agent are dropped when they make the goal unreachable.
