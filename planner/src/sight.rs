@@ -100,5 +100,22 @@ mod tests {
         let mut map = view(&obstacle, &obstacle, 4);
         map.object_frames = None;
         assert!(Sight::of(&map, 0).is_none());
+        let short = vec![0u8; 15];
+        map.object_frames = Some(&short);
+        assert!(Sight::of(&map, 0).is_none(), "a plane of the wrong size");
+    }
+
+    #[test]
+    fn only_cells_above_the_obstacle_threshold_hide() {
+        let n = 10;
+        let mut obstacle = vec![0u8; n * n];
+        let labelled = vec![0u8; n * n];
+        for r in 0..n {
+            obstacle[r * n + 5] = 2;
+        }
+        let map = view(&obstacle, &labelled, n);
+        let (from, to) = ((5, 1), (8.5, 5.5));
+        assert!(!Sight::of(&map, 1).unwrap().sees(from, to));
+        assert!(Sight::of(&map, 2).unwrap().sees(from, to));
     }
 }

@@ -283,7 +283,8 @@ pub fn generate(name: &str, seeds: Range<u64>, per_building: usize) -> EpisodeSe
 
 /// The named sets: `val-mini`, `val`, `tune` (first 40 tuning buildings) or `START..END`.
 /// `name` may pick episodes out of a set by number: `val:192,196` is val's episodes 00192 and
-/// 00196, in that order (re-running the episodes a table lost). An unknown number is `None`.
+/// 00196, in that order, each once (re-running the episodes a table lost). An unknown number is
+/// `None`.
 pub fn named_set(name: &str) -> Option<EpisodeSet> {
     if let Some((base, picks)) = name.split_once(':') {
         return pick_episodes(named_set(base)?, picks);
@@ -309,6 +310,13 @@ fn pick_episodes(mut set: EpisodeSet, picks: &str) -> Option<EpisodeSet> {
     for p in picks.split(',') {
         let n: usize = p.trim().parse().ok()?;
         let suffix = format!("/{n:05}");
+        if chosen
+            .iter()
+            .any(|e: &Episode| e.episode_id.ends_with(&suffix))
+        {
+            // Twice in the list would count twice in the summary.
+            continue;
+        }
         chosen.push(
             set.episodes
                 .iter()
@@ -338,7 +346,7 @@ mod tests {
     #[test]
     fn episodes_are_picked_by_number() {
         let all = named_set("val-mini").unwrap();
-        let s = named_set("val-mini:7,2").unwrap();
+        let s = named_set("val-mini:7, 2,7").unwrap();
         assert_eq!(s.episodes.len(), 2);
         assert_eq!(s.episodes[0].episode_id, all.episodes[7].episode_id);
         assert_eq!(s.episodes[1].episode_id, all.episodes[2].episode_id);
