@@ -7,7 +7,10 @@
 //! can tell is structure from furniture: an obstacle cell no frame ever gave an object label
 //! (a wall, a door jamb) hides what is behind it; a labelled one (a cabinet, a bed, the target
 //! itself) is taken to be seen over. Tall furniture (a bookshelf, a fridge) is therefore taken
-//! as see-through, which errs toward the old behaviour of stopping anywhere in the disc.
+//! as see-through, which errs toward the old behaviour of stopping anywhere in the disc, and so
+//! is a wall cell a detector labelled once. The other way round, a detector whose masks are
+//! smaller than the object leaves an unlabelled rim that hides the object from its near side
+//! (the goal then moves round it, or stays as it was when no cell sees it).
 
 use crate::local_policy::segment_cells;
 use crate::navigate::MapView;
