@@ -67,6 +67,8 @@ pub(crate) fn nearest_reached(
     sight: Option<&Sight>,
 ) -> Option<(f32, usize, usize)> {
     let (gx, gy) = map.to_cells(goal.x, goal.y);
+    // Only an object goal is stopped at, so only its approach needs the target in sight.
+    let sight = sight.filter(|_| goal.stop_at_goal);
     let reach2 = (SIGHT_REACH_M / map.resolution_m).powi(2);
     let mut best: Option<(f32, usize, usize)> = None;
     let mut best_seen: Option<(f32, usize, usize)> = None;
@@ -131,11 +133,13 @@ fn keep_in_sight(
         );
         return;
     }
-    let rc = SIGHT_DISC_M.max(goal.radius_m) / map.resolution_m;
-    let ((r0, r1), (c0, c1)) = cell_box(map, gx, gy, rc);
-    let within = |r: usize, c: usize| (c as f32 + 0.5 - gx).hypot(r as f32 + 0.5 - gy) <= rc;
-    let ok = |r: usize, c: usize| within(r, c) && known(r * cols + c) && sees(r * cols + c);
-    if !(r0..r1).any(|r| (c0..c1).any(|c| ok(r, c))) {
+    let reach = SIGHT_DISC_M.max(goal.radius_m);
+    let in_sight = || {
+        disc_cells(map, goal.x, goal.y, reach)
+            .map(|(r, c)| r * cols + c)
+            .filter(|&i| known(i) && sees(i))
+    };
+    if in_sight().next().is_none() {
         tracing::debug!(
             hidden,
             "object hidden from every goal cell near it; goal kept"
@@ -144,13 +148,9 @@ fn keep_in_sight(
     }
     mask.fill(0);
     let mut n = 0;
-    for r in r0..r1 {
-        for c in c0..c1 {
-            if ok(r, c) {
-                mask[r * cols + c] = 1;
-                n += 1;
-            }
-        }
+    for i in in_sight() {
+        mask[i] = 1;
+        n += 1;
     }
     tracing::debug!(
         hidden,
@@ -237,18 +237,28 @@ fn cell_box(map: &MapView, cx: f32, cy: f32, rc: f32) -> ((usize, usize), (usize
 
 /// Sets the cells within `radius` of world (x, y); returns how many are inside the map.
 pub(crate) fn disc(mask: &mut [u8], map: &MapView, x: f32, y: f32, radius: f32) -> usize {
+    let mut n = 0;
+    for (r, c) in disc_cells(map, x, y, radius) {
+        mask[r * map.cols + c] = 1;
+        n += 1;
+    }
+    n
+}
+
+/// The (row, col) cells of the map whose centres lie within `radius` metres of world (x, y).
+fn disc_cells(
+    map: &MapView,
+    x: f32,
+    y: f32,
+    radius: f32,
+) -> impl Iterator<Item = (usize, usize)> + use<> {
     let (cx, cy) = map.to_cells(x, y);
     let rc = radius / map.resolution_m;
     let ((r0, r1), (c0, c1)) = cell_box(map, cx, cy, rc);
-    let mut n = 0;
-    for r in r0..r1 {
-        for c in c0..c1 {
+    (r0..r1)
+        .flat_map(move |r| (c0..c1).map(move |c| (r, c)))
+        .filter(move |&(r, c)| {
             let (dx, dy) = (c as f32 + 0.5 - cx, r as f32 + 0.5 - cy);
-            if dx * dx + dy * dy <= rc * rc {
-                mask[r * map.cols + c] = 1;
-                n += 1;
-            }
-        }
-    }
-    n
+            dx * dx + dy * dy <= rc * rc
+        })
 }

@@ -441,7 +441,7 @@ impl Navigator {
         {
             return;
         }
-        let sight = goal.stop_at_goal.then(|| self.sight(map)).flatten();
+        let sight = self.sight(map);
         let Some((d2, r, c)) = nearest_reached(&self.fmm, map, goal, sight.as_ref()) else {
             return;
         };
