@@ -7,19 +7,9 @@ Each DIR is an `mfnp eval --out` directory (its results.jsonl). Prints the SR of
 episodes they share, then every episode whose success differs, with its split and category, so
 that a change's gains and losses can be re-run by number (`mfnp eval --set val:N,N`).
 """
-import json
 import sys
 
-
-def load(d):
-    out = {}
-    with open(f"{d}/results.jsonl") as f:
-        for line in f:
-            line = line.strip()
-            if line:
-                r = json.loads(line)
-                out[r["episode_id"]] = r
-    return out
+from eval_table import load
 
 
 def main():
@@ -31,17 +21,15 @@ def main():
         sys.exit("no episodes in common")
     sr = lambda runs: sum(runs[e]["success"] for e in common) / len(common)
     print(f"{len(common)} episodes in common: SR {sr(base):.3f} -> {sr(new):.3f}")
+    rerun = {}
     for label, want in (("won", True), ("lost", False)):
         diff = [e for e in common if new[e]["success"] == want and base[e]["success"] != want]
         print(f"{label} ({len(diff)}):")
         for e in diff:
             r = new[e]
             print(f"  {e} {r['split']} {r['category']} dtg {base[e]['dtg']:.2f} -> {r['dtg']:.2f}")
-    nums = lambda want: ",".join(
-        str(int(e.rsplit("/", 1)[1])) for e in common
-        if new[e]["success"] == want and base[e]["success"] != want
-    )
-    print(f"re-run: won {nums(True) or '-'}; lost {nums(False) or '-'}")
+        rerun[label] = ",".join(str(int(e.rsplit("/", 1)[1])) for e in diff) or "-"
+    print(f"re-run: won {rerun['won']}; lost {rerun['lost']}")
 
 
 if __name__ == "__main__":
