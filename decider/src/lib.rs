@@ -6,7 +6,6 @@
 //! polls it and falls back to the prior when no answer is there.
 //!
 //! * [`stair_policy`]: the floor-change score N and its gating.
-//! * [`growth`]: E_t from the explored-area history.
 //! * [`inter_floor`]: the state machine that goes up or down a flight of stairs.
 //! * [`candidates`]: frontier choice, >90 % exclusion, repeated-selection detection.
 //! * [`look_around`]: the turn on the spot before exploring a floor.
@@ -18,7 +17,6 @@
 pub mod candidates;
 pub mod floor_prior;
 pub mod geom;
-pub mod growth;
 pub mod inter_floor;
 pub mod llm;
 pub mod look_around;

@@ -10,8 +10,9 @@
 //!   mapper has observed on the current floor (a category counts once its map channel holds at
 //!   least the mapper's minimum cell count). Many kinds of room seen here means this floor has
 //!   probably shown what it holds.
-//! * `E_t`: proportional growth of the explored area over the last dt steps, in [0, 1]
-//!   (see [`crate::growth::GrowthTracker`]). A floor that stopped growing favours leaving.
+//! * `E_t`: proportional growth of the explored area over the last dt steps, in [0, 1], as the
+//!   mapper's summary reports it (dt = `mapper.growth_window`). A floor that stopped growing
+//!   favours leaving.
 //! * `P_LLM`: the LLM's probability that the robot should search another floor now. Without an
 //!   answer the caller passes the co-occurrence prior ([`crate::prior::floor_change_prior`]).
 

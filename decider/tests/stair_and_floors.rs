@@ -1,6 +1,5 @@
 //! Stair policy (gating windows, each term, ablation switches) and the inter-floor state machine.
 
-use mfnp_decider::growth::GrowthTracker;
 use mfnp_decider::inter_floor::{
     Direction, EventKind, FloorGoal, FloorObservation, FloorState, InterFloor, InterFloorConfig,
     StairRegion,
@@ -171,21 +170,6 @@ fn ablation_switches() {
             .evaluate(&inputs(200))
             .change_floor
     );
-}
-
-#[test]
-fn growth_tracker() {
-    let mut g = GrowthTracker::new(10);
-    g.push(0, 10.0);
-    assert_eq!(g.growth(), None);
-    g.push(5, 12.0);
-    g.push(10, 15.0);
-    assert!((g.growth().unwrap() - 0.5).abs() < 1e-6);
-    g.push(20, 15.0);
-    assert_eq!(g.growth(), Some(0.0));
-    g.push(21, f32::NAN);
-    g.push(3, 1.0); // new episode
-    assert_eq!(g.growth(), None);
 }
 
 #[test]

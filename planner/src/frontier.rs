@@ -32,6 +32,9 @@ pub struct FrontierParams {
     pub max_candidates: usize,
     /// Enclosed unexplored holes up to this many cells are no frontier (0 = keep every hole).
     pub max_hole_cells: usize,
+    /// B counts at most this many cells (0 = no cap): past a door's width, a wider opening
+    /// should not outweigh metres of walk.
+    pub max_size_score: usize,
 }
 
 impl Default for FrontierParams {
@@ -44,7 +47,17 @@ impl Default for FrontierParams {
             cell_size_m: crate::CELL_SIZE_M,
             max_candidates: 0,
             max_hole_cells: 16,
+            max_size_score: 0,
         }
+    }
+}
+
+/// B of a component of `size` cells, capped at `cap` cells unless `cap` is 0.
+fn size_score(size: usize, cap: usize) -> f32 {
+    if cap == 0 {
+        size as f32
+    } else {
+        size.min(cap) as f32
     }
 }
 
@@ -297,7 +310,7 @@ pub fn frontier_candidates_in(
             col: c,
             size_cells: size,
             distance_m,
-            score: size as f32 - params.alpha * distance_m,
+            score: size_score(size, params.max_size_score) - params.alpha * distance_m,
             centroid: (cr as f32, cc as f32),
             label,
         });

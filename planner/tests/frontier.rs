@@ -104,6 +104,33 @@ fn alpha_trades_size_against_distance() {
 }
 
 #[test]
+fn size_cap_lets_a_near_narrow_frontier_win() {
+    let (obstacle, explored) = hand_map();
+    let mut s = FrontierScratch::default();
+    // Agent next to the 5-cell run; at alpha 1 the 24-cell L a metre farther wins on size.
+    let agent = (12, 25);
+    let open = FrontierParams {
+        obstacle_radius: 1,
+        min_size: 3,
+        alpha: 1.0,
+        ..Default::default()
+    };
+    let r = frontier_candidates(&obstacle, &explored, N, N, agent, &open, &mut s).unwrap();
+    assert_eq!(r.candidates[0].size_cells, 24);
+    // Capped at 5 cells every B is 5, so distance decides; sizes are still reported in full.
+    let capped = FrontierParams {
+        max_size_score: 5,
+        ..open
+    };
+    let r = frontier_candidates(&obstacle, &explored, N, N, agent, &capped, &mut s).unwrap();
+    assert_eq!(r.candidates[0].size_cells, 5);
+    for c in &r.candidates {
+        let b = c.size_cells.min(5) as f32;
+        assert!((c.score - (b - capped.alpha * c.distance_m)).abs() < 1e-4);
+    }
+}
+
+#[test]
 fn thresholds_and_bad_input() {
     let (obstacle, explored) = hand_map();
     let mut s = FrontierScratch::default();

@@ -112,6 +112,7 @@ impl PolicyConfig {
                     as usize,
                 max_hole_cells: (d.frontier_pocket_m2 / cfg.mapper.resolution_m.powi(2)).round()
                     as usize,
+                max_size_score: (d.frontier_size_cap_m / cfg.mapper.resolution_m).round() as usize,
                 ..FrontierParams::default()
             },
             replan_every: d.replan_every,

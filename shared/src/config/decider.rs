@@ -17,6 +17,9 @@ pub struct DeciderConfig {
     /// furniture, under a table) are no frontier: the camera cannot see into them from
     /// anywhere, and going to look costs a walk. 0 keeps every pocket.
     pub frontier_pocket_m2: f32,
+    /// A frontier's B counts its length up to this many metres (0: no cap), so a wide
+    /// opening does not outrank a door much nearer.
+    pub frontier_size_cap_m: f32,
     /// Turn this far on the spot before exploring, at the start of an episode (360 minus the
     /// camera's field of view sees all around); 0: set off at once.
     pub look_around_deg: f32,
@@ -75,6 +78,7 @@ impl Default for DeciderConfig {
             stair: StairPolicyConfig::default(),
             alpha: 5.0,
             frontier_pocket_m2: 1.0,
+            frontier_size_cap_m: 0.0,
             look_around_deg: 300.0,
             look_on_new_floor: true,
             down_tilt_deg: -30.0,
@@ -117,8 +121,6 @@ pub struct StairPolicyConfig {
     pub sure_p: f32,
     pub sure_min_step: u32,
     pub sure_margin_end: u32,
-    /// Window of the explored-area growth E_t.
-    pub growth_window: u32,
     /// Give up a floor change after this many steps and cool down ...
     pub timeout_steps: u32,
     /// ... unless the walk to the flight came 0.3 m nearer its entrance in the last this many
@@ -142,7 +144,6 @@ impl Default for StairPolicyConfig {
             sure_p: 0.8,
             sure_min_step: 50,
             sure_margin_end: 100,
-            growth_window: 10,
             timeout_steps: 200,
             progress_steps: 50,
             climb_timeout_steps: 100,
@@ -238,9 +239,6 @@ impl DeciderConfig {
         }
         p.range("decider.stair.threshold", s.threshold as f64, 0.0, 40.0);
         p.range("decider.stair.sure_p", s.sure_p as f64, 0.0, 1.0);
-        if s.growth_window == 0 {
-            p.add("decider.stair.growth_window", "must be >= 1");
-        }
         if s.climb_timeout_steps == 0 {
             p.add("decider.stair.climb_timeout_steps", "must be >= 1");
         }
@@ -253,6 +251,12 @@ impl DeciderConfig {
             self.frontier_pocket_m2 as f64,
             0.0,
             10.0,
+        );
+        p.range(
+            "decider.frontier_size_cap_m",
+            self.frontier_size_cap_m as f64,
+            0.0,
+            100.0,
         );
         p.range(
             "decider.look_around_deg",

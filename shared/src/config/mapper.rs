@@ -18,7 +18,9 @@ pub struct MapperConfig {
     pub vision_range_m: f32,
     /// Minimum segmentation confidence (0..1) for semantic evidence.
     pub min_confidence: f32,
-    /// Window for the explored-area growth E_t, in map updates.
+    /// Window dt of the explored-area growth E_t (the stair policy's explored term), in steps:
+    /// the frames of one step share an entry, so it means the same in lockstep and real time
+    /// (in map updates for frames that carry no step).
     pub growth_window: u32,
     /// Publish the full floor map every N updates (0 = never).
     pub full_map_every: u32,
