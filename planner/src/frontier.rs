@@ -14,6 +14,7 @@
 use crate::fmm::{FastMarcher, SolveOptions, Sources};
 use crate::grid::{check_len, SizeError};
 use crate::inflate::Inflater;
+use crate::pocket::{PocketProbe, POCKET_CELLS};
 
 /// Tunables; defaults follow L3MVN where it has a value.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -48,6 +49,33 @@ impl Default for FrontierParams {
             max_candidates: 0,
             max_hole_cells: 16,
             max_size_score: 0,
+        }
+    }
+}
+
+/// Free where not inflated obstacle nor `avoid`, and a square round the agent as wide as the
+/// inflation band: the agent may stand inside it (after a slide, or on arriving on a new
+/// floor), and the front must be able to leave it.
+fn fill_traversible(
+    s: &mut FrontierScratch,
+    avoid: Option<&[u8]>,
+    agent: (usize, usize),
+    obstacle_radius: usize,
+    rows: usize,
+    cols: usize,
+) {
+    for (t, &b) in s.traversible.iter_mut().zip(&s.blocked) {
+        *t = (b == 0) as u8;
+    }
+    if let Some(a) = avoid {
+        for (t, &v) in s.traversible.iter_mut().zip(a) {
+            *t &= (v == 0) as u8;
+        }
+    }
+    let k = obstacle_radius.max(1);
+    for r in agent.0.saturating_sub(k)..(agent.0 + k + 1).min(rows) {
+        for c in agent.1.saturating_sub(k)..(agent.1 + k + 1).min(cols) {
+            s.traversible[r * cols + c] = 1;
         }
     }
 }
@@ -108,6 +136,7 @@ pub struct FrontierScratch {
     /// Per cell: 0 not visited, HOLE_OPEN part of a large or open unexplored region,
     /// HOLE_FILLED part of a small enclosed hole.
     holes: Vec<u8>,
+    pocket: PocketProbe,
 }
 
 const HOLE_OPEN: u8 = 1;
@@ -145,7 +174,8 @@ pub struct FrontierGrid<'a> {
     pub obstacle: &'a [u8],
     pub explored: &'a [u8],
     /// Cells (value > 0) the planner keeps off, the stairs: distances go round them, as the
-    /// robot's own do, unless the agent stands on one (the planner then drops the layer too).
+    /// robot's own do, unless the agent stands on one or they shut it in a small pocket (the
+    /// planner then drops the layer too).
     pub avoid: Option<&'a [u8]>,
     pub rows: usize,
     pub cols: usize,
@@ -232,22 +262,15 @@ pub fn frontier_candidates_in(
         }
     }
 
-    // One distance field from the agent over the inflated map (unknown counts as free).
-    for (t, &b) in s.traversible.iter_mut().zip(&s.blocked) {
-        *t = (b == 0) as u8;
-    }
-    if let Some(a) = avoid.filter(|a| a[agent.0 * cols + agent.1] == 0) {
-        for (t, &v) in s.traversible.iter_mut().zip(a) {
-            *t &= (v == 0) as u8;
-        }
-    }
-    // The agent may stand inside the inflation band (after a slide, or on arriving on a new
-    // floor): free a square as wide as the band so the front can leave it.
-    let k = params.obstacle_radius.max(1);
-    for r in agent.0.saturating_sub(k)..(agent.0 + k + 1).min(rows) {
-        for c in agent.1.saturating_sub(k)..(agent.1 + k + 1).min(cols) {
-            s.traversible[r * cols + c] = 1;
-        }
+    // One distance field from the agent over the inflated map (unknown counts as free), round
+    // the avoided cells unless the agent stands on one or they shut it in (`pocket`).
+    let avoid = avoid.filter(|a| a[agent.0 * cols + agent.1] == 0);
+    fill_traversible(s, avoid, agent, params.obstacle_radius, rows, cols);
+    if avoid.is_some()
+        && s.pocket
+            .enclosed(&s.traversible, rows, cols, agent, POCKET_CELLS)
+    {
+        fill_traversible(s, None, agent, params.obstacle_radius, rows, cols);
     }
     let opts = SolveOptions::default();
     // Inputs were checked above, so the solve cannot fail; treat a failure as "no distances".

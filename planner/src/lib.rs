@@ -19,6 +19,7 @@ pub mod grid;
 pub mod inflate;
 pub mod local_policy;
 pub mod navigate;
+pub mod pocket;
 mod sight;
 pub mod stuck;
 

@@ -332,3 +332,46 @@ fn frontiers_reached_only_over_avoided_cells_are_unreachable() {
     let short = grid(Some(&avoid[..N]));
     assert!(frontier_candidates_in(&short, (20, 20), &params, &mut s).is_err());
 }
+
+/// An agent the avoided cells shut in (a landing or tread the map did not label as stairs,
+/// val 00083) is treated as standing on them: the layer is dropped and the frontiers stay
+/// reachable, as the planner does.
+#[test]
+fn an_agent_shut_in_by_avoided_cells_walks_off_over_them() {
+    use mfnp_planner::frontier::{frontier_candidates_in, FrontierGrid};
+    let (obstacle, explored) = hand_map();
+    // A square ring of stair cells round the agent, rows and columns 16..=24.
+    let mut ring = vec![0u8; N * N];
+    for i in 16..=24 {
+        for (r, c) in [(16, i), (24, i), (i, 16), (i, 24)] {
+            ring[r * N + c] = 1;
+        }
+    }
+    let params = FrontierParams {
+        obstacle_radius: 1,
+        min_size: 3,
+        ..Default::default()
+    };
+    let mut s = FrontierScratch::default();
+    let grid = |avoid| FrontierGrid {
+        obstacle: &obstacle,
+        explored: &explored,
+        avoid,
+        rows: N,
+        cols: N,
+    };
+    let open = frontier_candidates_in(&grid(None), (20, 20), &params, &mut s).unwrap();
+    let shut = frontier_candidates_in(&grid(Some(&ring)), (20, 20), &params, &mut s).unwrap();
+    assert!(!open.candidates.is_empty());
+    assert_eq!(shut.dropped_unreachable, 0);
+    assert_eq!(shut.candidates, open.candidates);
+    // Outside the ring the layer holds: distances go round it, not through.
+    let beside = frontier_candidates_in(&grid(Some(&ring)), (13, 20), &params, &mut s).unwrap();
+    let beside_open = frontier_candidates_in(&grid(None), (13, 20), &params, &mut s).unwrap();
+    assert_eq!(beside.candidates.len(), beside_open.candidates.len());
+    assert!(beside
+        .candidates
+        .iter()
+        .zip(&beside_open.candidates)
+        .any(|(a, b)| a.distance_m > b.distance_m + 0.01));
+}
