@@ -18,8 +18,8 @@ pub struct DeciderConfig {
     /// anywhere, and going to look costs a walk. 0 keeps every pocket.
     pub frontier_pocket_m2: f32,
     /// A frontier's B counts its length up to this many metres (0: no cap), so a wide
-    /// opening does not outrank a door much nearer. 2.5 was best of 1.5, 2, 2.5, 3.5 and no cap
-    /// in the sweep on tuning buildings (docs/evaluation.md).
+    /// opening does not outrank a door much nearer. Off: 2.5 m won 7 episodes on tuning
+    /// buildings 0..32 but lost 2 on 32..64 and 3 on val (docs/evaluation.md), so noise.
     pub frontier_size_cap_m: f32,
     /// Turn this far on the spot before exploring, at the start of an episode (360 minus the
     /// camera's field of view sees all around); 0: set off at once.
@@ -79,7 +79,7 @@ impl Default for DeciderConfig {
             stair: StairPolicyConfig::default(),
             alpha: 5.0,
             frontier_pocket_m2: 1.0,
-            frontier_size_cap_m: 2.5,
+            frontier_size_cap_m: 0.0,
             look_around_deg: 300.0,
             look_on_new_floor: true,
             down_tilt_deg: -30.0,
