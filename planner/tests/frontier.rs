@@ -74,7 +74,7 @@ fn components_sizes_and_points_on_frontier() {
 }
 
 #[test]
-fn alpha_trades_size_against_distance() {
+fn alpha_and_the_size_cap_trade_size_against_distance() {
     let (obstacle, explored) = hand_map();
     let mut s = FrontierScratch::default();
     // Agent next to the small top-right run: with a large alpha the nearest wins.
@@ -101,23 +101,11 @@ fn alpha_trades_size_against_distance() {
             .len(),
         1
     );
-}
-
-#[test]
-fn size_cap_lets_a_near_narrow_frontier_win() {
-    let (obstacle, explored) = hand_map();
-    let mut s = FrontierScratch::default();
-    // Agent next to the 5-cell run; at alpha 1 the 24-cell L a metre farther wins on size.
-    let agent = (12, 25);
-    let open = FrontierParams {
-        obstacle_radius: 1,
-        min_size: 3,
-        alpha: 1.0,
-        ..Default::default()
-    };
+    // At alpha 1 the 24-cell L a metre farther still wins on size; with B capped at 5 cells
+    // every B is 5 and distance decides (sizes are still reported in full).
+    let open = FrontierParams { alpha: 1.0, ..near };
     let r = frontier_candidates(&obstacle, &explored, N, N, agent, &open, &mut s).unwrap();
     assert_eq!(r.candidates[0].size_cells, 24);
-    // Capped at 5 cells every B is 5, so distance decides; sizes are still reported in full.
     let capped = FrontierParams {
         max_size_score: 5,
         ..open
