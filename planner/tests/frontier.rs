@@ -1,6 +1,9 @@
 //! Frontier extraction on a hand-made map.
 
-use mfnp_planner::frontier::{frontier_candidates, FrontierParams, FrontierScratch};
+use mfnp_planner::frontier::{
+    frontier_candidates, frontier_candidates_in, FrontierGrid, FrontierParams, FrontierResult,
+    FrontierScratch,
+};
 
 const N: usize = 40;
 
@@ -271,29 +274,33 @@ fn avoid_band() -> Vec<u8> {
     avoid
 }
 
-#[test]
-fn frontiers_reached_only_over_avoided_cells_are_unreachable() {
-    use mfnp_planner::frontier::{frontier_candidates_in, FrontierGrid};
+/// Candidates on the hand-made map with an avoided layer, from `agent`.
+fn with_layer(
+    avoid: Option<&[u8]>,
+    agent: (usize, usize),
+) -> Result<FrontierResult, mfnp_planner::frontier::FrontierError> {
     let (obstacle, explored) = hand_map();
-    let avoid = avoid_band();
-    let params = FrontierParams {
-        obstacle_radius: 1,
-        min_size: 3,
-        ..Default::default()
-    };
-    let mut s = FrontierScratch::default();
-    let grid = |avoid| FrontierGrid {
+    let grid = FrontierGrid {
         obstacle: &obstacle,
         explored: &explored,
         avoid,
         rows: N,
         cols: N,
     };
-    let left_of_band = |r: &mfnp_planner::frontier::FrontierResult| {
-        r.candidates.iter().filter(|c| c.col < 14).count()
+    let params = FrontierParams {
+        obstacle_radius: 1,
+        min_size: 3,
+        ..Default::default()
     };
-    let free = frontier_candidates_in(&grid(None), (20, 20), &params, &mut s).unwrap();
-    let kept_off = frontier_candidates_in(&grid(Some(&avoid)), (20, 20), &params, &mut s).unwrap();
+    frontier_candidates_in(&grid, agent, &params, &mut FrontierScratch::default())
+}
+
+#[test]
+fn frontiers_reached_only_over_avoided_cells_are_unreachable() {
+    let avoid = avoid_band();
+    let left_of_band = |r: &FrontierResult| r.candidates.iter().filter(|c| c.col < 14).count();
+    let free = with_layer(None, (20, 20)).unwrap();
+    let kept_off = with_layer(Some(&avoid), (20, 20)).unwrap();
     assert!(
         left_of_band(&free) > 0,
         "without the layer the left edge is a candidate"
@@ -314,11 +321,10 @@ fn frontiers_reached_only_over_avoided_cells_are_unreachable() {
         .iter()
         .all(|c| c.col > 15 && c.distance_m.is_finite()));
     // Standing on the band (a climb that timed out), the planner drops the layer: so do we.
-    let on_band = frontier_candidates_in(&grid(Some(&avoid)), (20, 14), &params, &mut s).unwrap();
+    let on_band = with_layer(Some(&avoid), (20, 14)).unwrap();
     assert!(left_of_band(&on_band) > 0);
     // A layer of the wrong size is an error, not a panic.
-    let short = grid(Some(&avoid[..N]));
-    assert!(frontier_candidates_in(&short, (20, 20), &params, &mut s).is_err());
+    assert!(with_layer(Some(&avoid[..N]), (20, 20)).is_err());
 }
 
 /// An agent the avoided cells shut in (a landing or tread the map did not label as stairs,
@@ -326,8 +332,6 @@ fn frontiers_reached_only_over_avoided_cells_are_unreachable() {
 /// reachable, as the planner does.
 #[test]
 fn an_agent_shut_in_by_avoided_cells_walks_off_over_them() {
-    use mfnp_planner::frontier::{frontier_candidates_in, FrontierGrid};
-    let (obstacle, explored) = hand_map();
     // A square ring of stair cells round the agent, rows and columns 16..=24.
     let mut ring = vec![0u8; N * N];
     for i in 16..=24 {
@@ -335,27 +339,14 @@ fn an_agent_shut_in_by_avoided_cells_walks_off_over_them() {
             ring[r * N + c] = 1;
         }
     }
-    let params = FrontierParams {
-        obstacle_radius: 1,
-        min_size: 3,
-        ..Default::default()
-    };
-    let mut s = FrontierScratch::default();
-    let grid = |avoid| FrontierGrid {
-        obstacle: &obstacle,
-        explored: &explored,
-        avoid,
-        rows: N,
-        cols: N,
-    };
-    let open = frontier_candidates_in(&grid(None), (20, 20), &params, &mut s).unwrap();
-    let shut = frontier_candidates_in(&grid(Some(&ring)), (20, 20), &params, &mut s).unwrap();
+    let open = with_layer(None, (20, 20)).unwrap();
+    let shut = with_layer(Some(&ring), (20, 20)).unwrap();
     assert!(!open.candidates.is_empty());
     assert_eq!(shut.dropped_unreachable, 0);
     assert_eq!(shut.candidates, open.candidates);
     // Outside the ring the layer holds: distances go round it, not through.
-    let beside = frontier_candidates_in(&grid(Some(&ring)), (13, 20), &params, &mut s).unwrap();
-    let beside_open = frontier_candidates_in(&grid(None), (13, 20), &params, &mut s).unwrap();
+    let beside = with_layer(Some(&ring), (13, 20)).unwrap();
+    let beside_open = with_layer(None, (13, 20)).unwrap();
     assert_eq!(beside.candidates.len(), beside_open.candidates.len());
     assert!(beside
         .candidates
