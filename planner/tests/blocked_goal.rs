@@ -205,25 +205,18 @@ fn an_unreachable_goal_a_metre_from_the_nearest_free_cell_is_stopped_at_there() 
     stopped_at_the_west_wall_by_default_only(18, 3.1, 16.0);
 }
 
-/// A robot standing on the stairs it keeps off (a climb that timed out at the head of a flight)
-/// walks off them to a goal beyond, instead of turning on the spot on an island of three cells.
-#[test]
-fn a_robot_on_avoided_stairs_walks_off_them() {
+/// Drives the discrete agent from column 70.5, row `row` (inside the stair band, columns
+/// 60..80) east to a goal at column 92.5 on a map that keeps `stairs` off; true once reached.
+fn walks_off_the_band(stairs: &[u8], row: f32) -> bool {
     let obstacle = vec![0u8; N * N];
-    let mut stairs = vec![0u8; N * N];
-    for r in 0..N {
-        for c in 60..80 {
-            stairs[r * N + c] = 3;
-        }
-    }
     let map = MapView {
-        avoid: Some(&stairs),
+        avoid: Some(stairs),
         ..common::open_map(&obstacle, N, N)
     };
-    let goal = common::goal_at(92.5 * 0.05, 2.5, 0.3);
+    let y = row * 0.05;
+    let goal = common::goal_at(92.5 * 0.05, y, 0.3);
     let mut nav = Navigator::new(NavParams::default());
-    let (mut x, y, mut yaw) = (70.5f32 * 0.05, 2.5f32, 0.0f32);
-    let mut reached = false;
+    let (mut x, mut yaw) = (70.5f32 * 0.05, 0.0f32);
     for step in 0..40 {
         let out = nav.plan_discrete(&map, &goal, x, y, yaw);
         assert!(
@@ -231,8 +224,7 @@ fn a_robot_on_avoided_stairs_walks_off_them() {
             "step {step} at x = {x}"
         );
         if out.decision.reached {
-            reached = true;
-            break;
+            return x > 80.0 * 0.05;
         }
         match out.action {
             Action::MoveForward => x += 0.25 * yaw.cos(),
@@ -241,8 +233,28 @@ fn a_robot_on_avoided_stairs_walks_off_them() {
             _ => {}
         }
     }
-    assert!(reached, "x = {x}");
-    assert!(x > 80.0 * 0.05, "off the stairs: x = {x}");
+    false
+}
+
+/// A robot standing on the stairs it keeps off (a climb that timed out at the head of a flight)
+/// walks off them to a goal beyond, instead of turning on the spot on an island of three cells.
+#[test]
+fn a_robot_on_avoided_stairs_walks_off_them() {
+    let mut stairs = vec![0u8; N * N];
+    for r in 0..N {
+        for c in 60..80 {
+            stairs[r * N + c] = 3;
+        }
+    }
+    assert!(walks_off_the_band(&stairs, 2.5 / 0.05));
+    // So does one on a gap in the band the map did not label as stairs (a landing, a tread:
+    // val 00083), 0.25 x 0.6 m, which the stairs shut it in.
+    for r in 40..52 {
+        for c in 68..73 {
+            stairs[r * N + c] = 0;
+        }
+    }
+    assert!(walks_off_the_band(&stairs, 46.5));
 }
 
 /// The stair entrance behind the agent is blocked with a disc of 0.6 m; the agent entered the
