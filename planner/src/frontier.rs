@@ -7,9 +7,10 @@
 //! 8-connected components smaller than `min_size` are dropped; every component (including the
 //! first one labelled) is a candidate. Its representative point is the component cell nearest
 //! to the component centroid, so it always lies on the frontier (a curved frontier's centroid
-//! may not). B = component size in cells, D = geodesic distance in metres from ONE fast
-//! marching solve from the agent over the inflated-obstacle traversible map (unknown = free),
-//! going round the cells the planner keeps off when the caller gives them.
+//! may not). B = component size in cells (at most `max_size_score` when set), D = geodesic
+//! distance in metres from ONE fast marching solve from the agent over the inflated-obstacle
+//! traversible map (unknown = free), going round the cells the planner keeps off when the
+//! caller gives them.
 
 use crate::fmm::{FastMarcher, SolveOptions, Sources};
 use crate::grid::{check_len, SizeError};
