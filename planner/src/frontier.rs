@@ -15,7 +15,7 @@
 use crate::fmm::{FastMarcher, SolveOptions, Sources};
 use crate::grid::{check_len, SizeError};
 use crate::inflate::Inflater;
-use crate::pocket::{PocketProbe, POCKET_CELLS};
+use crate::pocket::PocketProbe;
 
 /// Tunables; defaults follow L3MVN where it has a value.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -50,33 +50,6 @@ impl Default for FrontierParams {
             max_candidates: 0,
             max_hole_cells: 16,
             max_size_score: 0,
-        }
-    }
-}
-
-/// Free where not inflated obstacle nor `avoid`, and a square round the agent as wide as the
-/// inflation band: the agent may stand inside it (after a slide, or on arriving on a new
-/// floor), and the front must be able to leave it.
-fn fill_traversible(
-    s: &mut FrontierScratch,
-    avoid: Option<&[u8]>,
-    agent: (usize, usize),
-    obstacle_radius: usize,
-    rows: usize,
-    cols: usize,
-) {
-    for (t, &b) in s.traversible.iter_mut().zip(&s.blocked) {
-        *t = (b == 0) as u8;
-    }
-    if let Some(a) = avoid {
-        for (t, &v) in s.traversible.iter_mut().zip(a) {
-            *t &= (v == 0) as u8;
-        }
-    }
-    let k = obstacle_radius.max(1);
-    for r in agent.0.saturating_sub(k)..(agent.0 + k + 1).min(rows) {
-        for c in agent.1.saturating_sub(k)..(agent.1 + k + 1).min(cols) {
-            s.traversible[r * cols + c] = 1;
         }
     }
 }
@@ -264,14 +237,23 @@ pub fn frontier_candidates_in(
     }
 
     // One distance field from the agent over the inflated map (unknown counts as free), round
-    // the avoided cells unless the agent stands on one or they shut it in (`pocket`).
-    let avoid = avoid.filter(|a| a[agent.0 * cols + agent.1] == 0);
-    fill_traversible(s, avoid, agent, params.obstacle_radius, rows, cols);
-    if avoid.is_some()
-        && s.pocket
-            .enclosed(&s.traversible, rows, cols, agent, POCKET_CELLS)
-    {
-        fill_traversible(s, None, agent, params.obstacle_radius, rows, cols);
+    // the avoided cells unless they shut the agent in (`pocket`).
+    for (t, &b) in s.traversible.iter_mut().zip(&s.blocked) {
+        *t = (b == 0) as u8;
+    }
+    let shut_in = |a: &[u8], p: &mut PocketProbe| p.shut_in(a, obstacle, thr, (rows, cols), agent);
+    if let Some(a) = avoid.filter(|a| !shut_in(a, &mut s.pocket)) {
+        for (t, &v) in s.traversible.iter_mut().zip(a) {
+            *t &= (v == 0) as u8;
+        }
+    }
+    // The agent may stand inside the inflation band (after a slide, or on arriving on a new
+    // floor): free a square as wide as the band so the front can leave it.
+    let k = params.obstacle_radius.max(1);
+    for r in agent.0.saturating_sub(k)..(agent.0 + k + 1).min(rows) {
+        for c in agent.1.saturating_sub(k)..(agent.1 + k + 1).min(cols) {
+            s.traversible[r * cols + c] = 1;
+        }
     }
     let opts = SolveOptions::default();
     // Inputs were checked above, so the solve cannot fail; treat a failure as "no distances".

@@ -13,7 +13,7 @@ use crate::local_policy::{
     segment_clear, velocity_command, Action, Decision, DiscreteParams, DiscretePolicy, Pose2,
     PursuitParams, VelocityCommand, VelocityLimits,
 };
-use crate::pocket::{PocketProbe, POCKET_CELLS};
+use crate::pocket::PocketProbe;
 use crate::sight::Sight;
 use crate::stuck::{StuckMonitor, StuckParams};
 
@@ -210,17 +210,17 @@ impl Navigator {
         &self.trav
     }
 
-    /// The window's extra blocked cells: collision marks of this floor, `avoid`, and the goal's
-    /// block disc.
-    fn fill_window_marks(
-        &mut self,
-        map: &MapView,
-        goal: &GoalSpec,
-        agent: Pose2,
-        avoid: Option<&[u8]>,
-    ) {
+    /// Builds traversible + goal field. Returns false if the goal or agent is off the map.
+    fn prepare(&mut self, map: &MapView, goal: &GoalSpec, agent: Pose2) -> bool {
+        let start = std::time::Instant::now();
+        self.approaching = None;
+        let n = map.rows * map.cols;
+        self.blocked.resize(n, 0);
+        self.trav.resize(n, 0);
+        self.goal_mask.clear();
+        self.goal_mask.resize(n, 0);
         self.window_marks.clear();
-        self.window_marks.resize(map.rows * map.cols, 0);
+        self.window_marks.resize(n, 0);
         if let Some(m) = self.marks.get(&map.floor) {
             for &(ix, iy) in m.cells.keys() {
                 let (x, y) = (
@@ -232,6 +232,20 @@ impl Navigator {
                 }
             }
         }
+        let agent_cell = agent.cell();
+        let agent_rc = (agent_cell.0 >= 0 && agent_cell.1 >= 0)
+            .then_some((agent_cell.0 as usize, agent_cell.1 as usize));
+        // Stairs are kept off so that a flight is not stepped onto from its side; a robot they
+        // shut in (on a stair cell after a climb that timed out, on a landing the map did not
+        // label as stairs) has to walk off along the flight (`pocket`).
+        let threshold = self.params.traversible.obstacle_threshold;
+        let avoid = map.avoid.filter(|a| {
+            a.len() == n
+                && !agent_rc.is_some_and(|rc| {
+                    self.pocket
+                        .shut_in(a, map.obstacle, threshold, (map.rows, map.cols), rc)
+                })
+        });
         if let Some(avoid) = avoid {
             for (m, &a) in self.window_marks.iter_mut().zip(avoid) {
                 *m |= u8::from(a > 0);
@@ -248,11 +262,7 @@ impl Navigator {
                 disc(&mut self.window_marks, map, bx, by, r);
             }
         }
-    }
-
-    /// The traversible grid from the map and the window marks; false on bad input.
-    fn build(&mut self, map: &MapView, agent_rc: Option<(usize, usize)>) -> bool {
-        build_traversible(
+        if build_traversible(
             &mut self.inflater,
             map.obstacle,
             Some(&self.window_marks),
@@ -263,43 +273,9 @@ impl Navigator {
             &mut self.blocked,
             &mut self.trav,
         )
-        .is_ok()
-    }
-
-    /// Builds traversible + goal field. Returns false if the goal or agent is off the map.
-    fn prepare(&mut self, map: &MapView, goal: &GoalSpec, agent: Pose2) -> bool {
-        let start = std::time::Instant::now();
-        self.approaching = None;
-        let n = map.rows * map.cols;
-        self.blocked.resize(n, 0);
-        self.trav.resize(n, 0);
-        self.goal_mask.clear();
-        self.goal_mask.resize(n, 0);
-        let agent_cell = agent.cell();
-        let agent_rc = (agent_cell.0 >= 0 && agent_cell.1 >= 0)
-            .then_some((agent_cell.0 as usize, agent_cell.1 as usize));
-        // Stairs are kept off so that a flight is not stepped onto from its side; a robot already
-        // on one (a climb that timed out) has to walk off it along the flight.
-        let on_avoided = |a: &[u8]| {
-            agent_rc.is_some_and(|(r, c)| r < map.rows && c < map.cols && a[r * map.cols + c] > 0)
-        };
-        let avoid = map.avoid.filter(|a| a.len() == n && !on_avoided(a));
-        self.fill_window_marks(map, goal, agent, avoid);
-        if !self.build(map, agent_rc) {
+        .is_err()
+        {
             return false;
-        }
-        // So is a robot the stairs shut in: on a landing or a tread the map did not label as
-        // stairs (`pocket`).
-        if let (Some(_), Some(rc)) = (avoid, agent_rc) {
-            if self
-                .pocket
-                .enclosed(&self.trav, map.rows, map.cols, rc, POCKET_CELLS)
-            {
-                self.fill_window_marks(map, goal, agent, None);
-                if !self.build(map, agent_rc) {
-                    return false;
-                }
-            }
         }
         let sight = self.sight(map);
         if !lay_goal(&mut self.goal_mask, &self.trav, map, goal, sight.as_ref()) {

@@ -1,7 +1,8 @@
-//! Whether the agent stands in a small pocket of free cells, closed round it. The planner asks
-//! after keeping the stairs off: if that shuts the agent in, it is in the flight (on a landing
-//! or a tread the map did not label as stairs) and has to walk off along the flight, so the
-//! stair layer is dropped, as it is when the agent stands on a stair cell.
+//! Whether the stairs the planner keeps off shut the agent in, so that it must walk off over
+//! them: it stands on a stair cell, or in a small pocket that stair cells and obstacles close
+//! round it (a landing or a tread the map did not label as stairs). The question is asked of
+//! the raw map, not the inflated grid: an agent inside an obstacle's inflation band is not in a
+//! flight, and keeps the stairs off.
 //!
 //! val 00083: the robot slipped down a flight while exploring, stood on such a gap between two
 //! labelled runs of the flight, and turned on the spot for 420 steps with every frontier
@@ -20,24 +21,43 @@ pub struct PocketProbe {
 }
 
 impl PocketProbe {
-    /// True if the 4-connected free cells (`free[i] > 0`) reached from `agent` number at most
-    /// `max_cells` and none lies on the map's edge. A plane of the wrong size or an agent off
-    /// the map or on a blocked cell is no pocket (nothing to say about it).
-    pub fn enclosed(
+    /// True if `agent` stands on an `avoid` cell (> 0), or the 4-connected cells it reaches
+    /// that are neither avoided nor obstacle (> `threshold`) number at most [`POCKET_CELLS`]
+    /// and none lies on the map's edge. Planes of the wrong size or an agent off the map: false.
+    pub fn shut_in(
         &mut self,
-        free: &[u8],
-        rows: usize,
-        cols: usize,
+        avoid: &[u8],
+        obstacle: &[u8],
+        threshold: u8,
+        (rows, cols): (usize, usize),
+        agent: (usize, usize),
+    ) -> bool {
+        self.flood(
+            avoid,
+            obstacle,
+            threshold,
+            (rows, cols),
+            agent,
+            POCKET_CELLS,
+        )
+    }
+
+    fn flood(
+        &mut self,
+        avoid: &[u8],
+        obstacle: &[u8],
+        threshold: u8,
+        (rows, cols): (usize, usize),
         agent: (usize, usize),
         max_cells: usize,
     ) -> bool {
         let n = rows * cols;
-        if free.len() != n || agent.0 >= rows || agent.1 >= cols {
+        if avoid.len() != n || obstacle.len() != n || agent.0 >= rows || agent.1 >= cols {
             return false;
         }
         let start = agent.0 * cols + agent.1;
-        if free[start] == 0 {
-            return false;
+        if avoid[start] > 0 {
+            return true;
         }
         self.mark.resize(n, 0);
         self.stack.clear();
@@ -54,7 +74,7 @@ impl PocketProbe {
                 break;
             }
             for j in [i - 1, i + 1, i - cols, i + cols] {
-                if free[j] > 0 && self.mark[j] == 0 {
+                if avoid[j] == 0 && obstacle[j] <= threshold && self.mark[j] == 0 {
                     self.mark[j] = 1;
                     self.seen.push(j as u32);
                     self.stack.push(j as u32);
@@ -73,58 +93,64 @@ mod tests {
     use super::*;
 
     const N: usize = 30;
+    const GRID: (usize, usize) = (N, N);
 
-    /// Free everywhere but a wall along row 5 and stair runs in columns 5..=8 and 15..=18
-    /// below it, rows 6..=20; the gap between the runs is closed at row 21 unless `open_below`.
-    fn flight(open_below: bool) -> Vec<u8> {
-        let mut free = vec![1u8; N * N];
+    /// (avoid, obstacle): a wall along row 5 and stair runs in columns 5..=8 and 15..=18 below
+    /// it, rows 6..=20; the gap between the runs is closed by stairs at row 21 unless
+    /// `open_below`.
+    fn flight(open_below: bool) -> (Vec<u8>, Vec<u8>) {
+        let mut avoid = vec![0u8; N * N];
+        let mut obstacle = vec![0u8; N * N];
         for c in 0..N {
-            free[5 * N + c] = 0;
+            obstacle[5 * N + c] = 255;
         }
         for r in 6..=20 {
             for c in (5..=8).chain(15..=18) {
-                free[r * N + c] = 0;
+                avoid[r * N + c] = 1;
             }
         }
         if !open_below {
             for c in 9..15 {
-                free[21 * N + c] = 0;
+                avoid[21 * N + c] = 1;
             }
         }
-        free
+        (avoid, obstacle)
     }
 
     #[test]
-    fn a_closed_gap_is_a_pocket() {
+    fn on_a_stair_cell_or_in_a_closed_gap() {
         let mut p = PocketProbe::default();
-        let free = flight(false);
-        // The gap, 6 x 15 cells, closed by wall, runs and the bottom row of stairs.
-        assert!(p.enclosed(&free, N, N, (10, 12), POCKET_CELLS));
+        let (avoid, obstacle) = flight(false);
         assert!(
-            !p.enclosed(&free, N, N, (10, 12), 50),
+            p.shut_in(&avoid, &obstacle, 0, GRID, (10, 6)),
+            "on a stair cell"
+        );
+        // The gap, 6 x 15 cells, closed by the wall, the runs and the bottom row of stairs.
+        assert!(p.shut_in(&avoid, &obstacle, 0, GRID, (10, 12)));
+        assert!(
+            !p.flood(&avoid, &obstacle, 0, GRID, (10, 12), 50),
             "90 cells is more than 50"
         );
         // Beside the flight, in the open.
-        assert!(!p.enclosed(&free, N, N, (10, 2), POCKET_CELLS));
+        assert!(!p.shut_in(&avoid, &obstacle, 0, GRID, (10, 2)));
         // The marks were cleared: the same probe answers the same again.
-        assert!(p.enclosed(&free, N, N, (10, 12), POCKET_CELLS));
+        assert!(p.shut_in(&avoid, &obstacle, 0, GRID, (10, 12)));
     }
 
     #[test]
-    fn an_open_gap_or_bad_input_is_no_pocket() {
+    fn an_open_gap_or_bad_input_is_not_shut_in() {
         let mut p = PocketProbe::default();
-        assert!(!p.enclosed(&flight(true), N, N, (10, 12), POCKET_CELLS));
-        let free = flight(false);
-        assert!(
-            !p.enclosed(&free, N, N, (10, 6), POCKET_CELLS),
-            "on a blocked cell"
-        );
-        assert!(!p.enclosed(&free[..10], N, N, (10, 12), POCKET_CELLS));
-        assert!(!p.enclosed(&free, N, N, (N, 0), POCKET_CELLS));
+        let (avoid, obstacle) = flight(true);
+        assert!(!p.shut_in(&avoid, &obstacle, 0, GRID, (10, 12)));
+        let (avoid, obstacle) = flight(false);
+        // A threshold at the wall's value opens the wall: the gap leaks north.
+        assert!(!p.shut_in(&avoid, &obstacle, 255, GRID, (10, 12)));
+        assert!(!p.shut_in(&avoid[..10], &obstacle, 0, GRID, (10, 12)));
+        assert!(!p.shut_in(&avoid, &obstacle, 0, GRID, (N, 0)));
         // A pocket touching the map's edge is open (unknown beyond it).
-        let mut edge = vec![0u8; N * N];
-        edge[0] = 1;
-        edge[1] = 1;
-        assert!(!p.enclosed(&edge, N, N, (0, 1), POCKET_CELLS));
+        let mut edge = vec![1u8; N * N];
+        edge[0] = 0;
+        edge[1] = 0;
+        assert!(!p.shut_in(&edge, &obstacle, 0, GRID, (0, 1)));
     }
 }
