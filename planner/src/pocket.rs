@@ -13,16 +13,29 @@
 pub const POCKET_CELLS: usize = 800;
 
 /// Reusable flood buffers (the mark plane is cleared cell by cell after each probe).
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 pub struct PocketProbe {
+    /// Most free cells a pocket holds ([`POCKET_CELLS`]).
+    pub max_cells: usize,
     mark: Vec<u8>,
     stack: Vec<u32>,
     seen: Vec<u32>,
 }
 
+impl Default for PocketProbe {
+    fn default() -> Self {
+        Self {
+            max_cells: POCKET_CELLS,
+            mark: Vec::new(),
+            stack: Vec::new(),
+            seen: Vec::new(),
+        }
+    }
+}
+
 impl PocketProbe {
     /// True if `agent` stands on an `avoid` cell (> 0), or the 4-connected cells it reaches
-    /// that are neither avoided nor obstacle (> `threshold`) number at most [`POCKET_CELLS`]
+    /// that are neither avoided nor obstacle (> `threshold`) number at most `max_cells`
     /// and none lies on the map's edge. Planes of the wrong size or an agent off the map: false.
     pub fn shut_in(
         &mut self,
@@ -31,25 +44,6 @@ impl PocketProbe {
         threshold: u8,
         (rows, cols): (usize, usize),
         agent: (usize, usize),
-    ) -> bool {
-        self.flood(
-            avoid,
-            obstacle,
-            threshold,
-            (rows, cols),
-            agent,
-            POCKET_CELLS,
-        )
-    }
-
-    fn flood(
-        &mut self,
-        avoid: &[u8],
-        obstacle: &[u8],
-        threshold: u8,
-        (rows, cols): (usize, usize),
-        agent: (usize, usize),
-        max_cells: usize,
     ) -> bool {
         let n = rows * cols;
         if avoid.len() != n || obstacle.len() != n || agent.0 >= rows || agent.1 >= cols {
@@ -69,7 +63,12 @@ impl PocketProbe {
         while let Some(i) = self.stack.pop() {
             let i = i as usize;
             let (r, c) = (i / cols, i % cols);
-            if self.seen.len() > max_cells || r == 0 || c == 0 || r + 1 == rows || c + 1 == cols {
+            if self.seen.len() > self.max_cells
+                || r == 0
+                || c == 0
+                || r + 1 == rows
+                || c + 1 == cols
+            {
                 enclosed = false;
                 break;
             }
@@ -127,8 +126,12 @@ mod tests {
         );
         // The gap, 6 x 15 cells, closed by the wall, the runs and the bottom row of stairs.
         assert!(p.shut_in(&avoid, &obstacle, 0, GRID, (10, 12)));
+        let mut small = PocketProbe {
+            max_cells: 50,
+            ..PocketProbe::default()
+        };
         assert!(
-            !p.flood(&avoid, &obstacle, 0, GRID, (10, 12), 50),
+            !small.shut_in(&avoid, &obstacle, 0, GRID, (10, 12)),
             "90 cells is more than 50"
         );
         // Beside the flight, in the open.
