@@ -241,8 +241,8 @@ pub fn frontier_candidates_in(
     for (t, &b) in s.traversible.iter_mut().zip(&s.blocked) {
         *t = (b == 0) as u8;
     }
-    let shut_in = |a: &[u8], p: &mut PocketProbe| p.shut_in(a, obstacle, thr, (rows, cols), agent);
-    if let Some(a) = avoid.filter(|a| !shut_in(a, &mut s.pocket)) {
+    let pocket = &mut s.pocket;
+    if let Some(a) = avoid.filter(|a| !pocket.shut_in(a, obstacle, thr, (rows, cols), agent)) {
         for (t, &v) in s.traversible.iter_mut().zip(a) {
             *t &= (v == 0) as u8;
         }
