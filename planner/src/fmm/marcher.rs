@@ -2,7 +2,7 @@
 //! on the same map size allocate nothing.
 
 use super::bucket_queue::BucketQueue;
-use super::stencil::{frozen_value, is_frozen, update, INF};
+use super::stencil::{first_reach, frozen_value, is_frozen, update, INF};
 use super::{FmmError, Order, SolveOptions, SolveStats, Sources};
 
 /// Two pad cells on each side: the second-order stencil of an interior cell reads two cells
@@ -173,11 +173,20 @@ impl FastMarcher {
         }
     }
 
-    /// Recompute a non-final, non-blocked neighbour (sign bit set) and keep the smaller value.
+    /// Recompute a non-final, non-blocked neighbour `n` of the cell `p` just frozen at `v`
+    /// (sign bit set) and keep the smaller value.
     #[inline(always)]
-    fn relax(&mut self, n: usize, second: bool, pushes: &mut usize) {
-        if self.d[n].is_sign_negative() {
-            let t = update(&self.d, n, self.pw, second);
+    fn relax(&mut self, n: usize, p: usize, v: f32, second: bool, pushes: &mut usize) {
+        let x = self.d[n];
+        if x.is_sign_negative() {
+            // A far cell has no other frozen neighbour (each one relaxed it on freezing), so
+            // its stencil is the one-axis answer through `p`: no quadratic to solve. (Testing
+            // for far cells first, before the sign, measured 15 % slower.)
+            let t = if x == -INF {
+                first_reach(&self.d, p, n, v, second)
+            } else {
+                update(&self.d, n, self.pw, second)
+            };
             self.offer(n, t, pushes);
         }
     }
@@ -200,8 +209,10 @@ impl FastMarcher {
     /// non-decreasing order, so that can only happen on a tie: skip everything else.
     #[inline(always)]
     fn relax_far(&mut self, v: f32, mid: usize, n2: usize, pushes: &mut usize) {
-        if self.d[mid] == v && self.d[n2] > -INF {
-            self.relax(n2, true, pushes);
+        let x = self.d[n2];
+        if self.d[mid] == v && x.is_sign_negative() && x > -INF {
+            let t = update(&self.d, n2, self.pw, true);
+            self.offer(n2, t, pushes);
         }
     }
 
@@ -240,10 +251,10 @@ impl FastMarcher {
             }
             // (Branch-free variants that always solve all four neighbours, scalar or as a 4-lane
             // batch, measured 1.5-2x slower: skipping frozen/blocked neighbours wins.)
-            self.relax(p - 1, second, &mut pushes);
-            self.relax(p + 1, second, &mut pushes);
-            self.relax(p - pw, second, &mut pushes);
-            self.relax(p + pw, second, &mut pushes);
+            self.relax(p - 1, p, v, second, &mut pushes);
+            self.relax(p + 1, p, v, second, &mut pushes);
+            self.relax(p - pw, p, v, second, &mut pushes);
+            self.relax(p + pw, p, v, second, &mut pushes);
             if second {
                 self.relax_far(v, p - 1, p - 2, &mut pushes);
                 self.relax_far(v, p + 1, p + 2, &mut pushes);

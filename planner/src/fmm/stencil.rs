@@ -85,6 +85,20 @@ fn solve(x: Term, y: Term) -> f32 {
     lo.centre + u.max(d)
 }
 
+/// Tentative distance of padded cell `n` whose only frozen neighbour is `p`, frozen at `v`:
+/// the one-axis answer of [`update`], bit for bit (second order when the cell beyond `p` is
+/// frozen and not larger).
+#[inline(always)]
+pub fn first_reach(d: &[f32], p: usize, n: usize, v: f32, second: bool) -> f32 {
+    // The cell on the far side of `p` from `n`; pads keep it in the array.
+    let v2 = frozen_value(d[(2 * p).wrapping_sub(n)]);
+    if second && v2 <= v {
+        v + (v - v2) * (1.0 / 3.0) + 2.0 / 3.0
+    } else {
+        v + 1.0
+    }
+}
+
 /// Tentative distance of padded cell `p` from its frozen neighbours (+inf if none).
 #[inline(always)]
 pub fn update(d: &[f32], p: usize, pw: usize, second: bool) -> f32 {
@@ -122,5 +136,33 @@ mod tests {
             T1(INF),
         );
         assert!((t - (3.0 + 2.0 / 3.0)).abs() < 1e-6);
+    }
+
+    /// A far cell's shortcut must give what the full stencil gives, bit for bit.
+    #[test]
+    fn first_reach_matches_the_full_stencil() {
+        let pw = 7;
+        for (v, v2) in [(3.0f32, 2.1f32), (3.0, 3.5), (0.0, INF), (12.75, 12.0)] {
+            for (step, second, behind) in [
+                (1usize, true, true),
+                (pw, true, false),
+                (1, false, false),
+                (pw, false, true),
+            ] {
+                // Far / open cells hold -inf, frozen ones their value.
+                let mut d = vec![-INF; pw * pw];
+                let n = 3 * pw + 3;
+                let (p, beyond) = if behind {
+                    (n - step, n - 2 * step)
+                } else {
+                    (n + step, n + 2 * step)
+                };
+                d[p] = v;
+                d[beyond] = if v2 == INF { -INF } else { v2 };
+                let full = update(&d, n, pw, second);
+                let short = first_reach(&d, p, n, v, second);
+                assert_eq!(full.to_bits(), short.to_bits(), "v {v} v2 {v2} step {step}");
+            }
+        }
     }
 }
