@@ -215,3 +215,24 @@ fn the_camera_tilts_down_while_the_way_wanted_is_down() {
         0
     );
 }
+
+#[test]
+fn a_tv_search_seeking_stairs_keeps_the_camera_level_unless_told_to_tilt() {
+    // Seeking: the decision fires (threshold 0) and no flight is mapped; a TV's usual floor is
+    // the ground floor, so the way is down. While seeking, the floor is still being explored,
+    // and a tilted camera would not see the TV on it (val 00113).
+    for (tilt_seeking, want) in [(false, 0), (true, -1)] {
+        let mut cfg = Config::default();
+        cfg.decider.look_around_deg = 0.0;
+        cfg.decider.down_tilt_deg = -30.0;
+        cfg.decider.stair.threshold = 0.0;
+        cfg.decider.tilt_seeking_mounted_high = tilt_seeking;
+        let mut policy = Policy::new(PolicyConfig::from_config(&cfg, false));
+        let f = floor();
+        let mut tilt = None;
+        for step in 290..300 {
+            tilt = Some(step_for(&mut policy, &f, step, 0.0, category::TV_MONITOR).camera_tilt);
+        }
+        assert_eq!(tilt, Some(want), "tilt while seeking: {tilt_seeking}");
+    }
+}

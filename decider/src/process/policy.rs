@@ -318,7 +318,8 @@ impl Policy {
             way::unvisited_direction(&self.visited_z, inp.floor_z),
             usual,
         );
-        let for_flight = self.seek_stairs || on_the_way == Some(Direction::Down);
+        let for_flight = (self.seek_stairs && self.cfg.tilt_seeking_mounted_high)
+            || on_the_way == Some(Direction::Down);
         self.tilt = way::camera_tilt(way, for_flight, inp.target, self.cfg.down_tilt);
         let region = region_among(
             &inp.map,

@@ -52,6 +52,8 @@ pub struct PolicyConfig {
     pub look_on_new_floor: bool,
     /// Camera tilt while the way wanted is down, whole 30-degree tilts (negative down).
     pub down_tilt: i8,
+    /// Tilt for a target mounted high while seeking stairs too (not only walking to them).
+    pub tilt_seeking_mounted_high: bool,
 }
 
 impl PolicyConfig {
@@ -128,6 +130,7 @@ impl PolicyConfig {
             look_around_deg: d.look_around_deg,
             look_on_new_floor: d.look_on_new_floor,
             down_tilt: (d.down_tilt_deg / 30.0).round().clamp(-2.0, 0.0) as i8,
+            tilt_seeking_mounted_high: d.tilt_seeking_mounted_high,
         }
     }
 }

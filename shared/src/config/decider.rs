@@ -30,8 +30,14 @@ pub struct DeciderConfig {
     /// visited), degrees in whole 30-degree tilts, negative down; level otherwise. A level
     /// camera at 0.88 m never sees a flight going down from near its head (the flight falls
     /// about as steeply as the view's lower edge), a tilted one cannot see a flight going up.
-    /// For a target mounted high (a TV) only while a flight down is looked for or walked to.
+    /// For a target mounted high (a TV) only while a flight down is walked to, or looked for
+    /// when `tilt_seeking_mounted_high` is on.
     pub down_tilt_deg: f32,
+    /// Tilt for a target mounted high while a flight down is looked for (seeking stairs), not
+    /// only while one is walked to. Off: a seek starts as soon as the decision would fire with
+    /// no flight mapped, the floor is still being explored then, and tilted the robot walked
+    /// past the TV (val 00113; tuning buildings 0..32 unchanged, `out/sweep44`).
+    pub tilt_seeking_mounted_high: bool,
     /// Re-select the exploration goal every N steps.
     pub replan_every: u32,
     /// Drop frontier goals that going there did not clear: reached twice, or held for a
@@ -83,6 +89,7 @@ impl Default for DeciderConfig {
             look_around_deg: 300.0,
             look_on_new_floor: true,
             down_tilt_deg: -30.0,
+            tilt_seeking_mounted_high: false,
             replan_every: 10,
             spent_goals: true,
             seek_stairs: true,
