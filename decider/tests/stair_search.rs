@@ -217,7 +217,7 @@ fn the_camera_tilts_down_while_the_way_wanted_is_down() {
 }
 
 #[test]
-fn a_tv_search_seeking_stairs_keeps_the_camera_level_unless_told_to_tilt() {
+fn a_tv_search_seeking_stairs_tilts_the_camera_only_when_configured_to() {
     // Seeking: the decision fires (threshold 0) and no flight is mapped; a TV's usual floor is
     // the ground floor, so the way is down. While seeking, the floor is still being explored,
     // and a tilted camera would not see the TV on it (val 00113).

@@ -34,9 +34,11 @@ pub struct DeciderConfig {
     /// when `tilt_seeking_mounted_high` is on.
     pub down_tilt_deg: f32,
     /// Tilt for a target mounted high while a flight down is looked for (seeking stairs), not
-    /// only while one is walked to. Off: a seek starts as soon as the decision would fire with
-    /// no flight mapped, the floor is still being explored then, and tilted the robot walked
-    /// past the TV (val 00113; tuning buildings 0..32 unchanged, `out/sweep44`).
+    /// only while one is walked to. On: a seek starts as soon as the decision would fire with
+    /// no flight mapped, while the floor is still being explored, and tilted the robot can walk
+    /// past the TV (val 00113); but level, flights down are found later: off won 00113 and lost
+    /// three other-floor TV searches on val (`out/val44`), and changed nothing on tuning
+    /// buildings 0..32 (`out/sweep44`).
     pub tilt_seeking_mounted_high: bool,
     /// Re-select the exploration goal every N steps.
     pub replan_every: u32,
@@ -89,7 +91,7 @@ impl Default for DeciderConfig {
             look_around_deg: 300.0,
             look_on_new_floor: true,
             down_tilt_deg: -30.0,
-            tilt_seeking_mounted_high: false,
+            tilt_seeking_mounted_high: true,
             replan_every: 10,
             spent_goals: true,
             seek_stairs: true,
