@@ -187,15 +187,17 @@ impl FastMarcher {
             } else {
                 update(&self.d, n, self.pw, second)
             };
-            self.offer(n, t, pushes);
+            self.offer(n, x, t, pushes);
+        } else if second && x == v {
+            // A frozen neighbour tied with `p`: the "jump" update beyond it (see `relax_far`).
+            self.relax_far((2 * n).wrapping_sub(p), pushes);
         }
     }
 
-    /// Keep `t` if it improves cell `n`; the encoding makes `t < -x` false for frozen
+    /// Keep `t` if it improves cell `n`, which holds `x`; the encoding makes `t < -x` false for frozen
     /// (x >= 0) and blocked (x = +inf) cells.
     #[inline(always)]
-    fn offer(&mut self, n: usize, t: f32, pushes: &mut usize) {
-        let x = self.d[n];
+    fn offer(&mut self, n: usize, x: f32, t: f32, pushes: &mut usize) {
         if t < -x {
             self.d[n] = -t;
             // Far cells hold -inf; a finite negative value is a queued tentative one.
@@ -204,15 +206,16 @@ impl FastMarcher {
         }
     }
 
-    /// scikit-fmm also re-solves the cell two steps away once `p` freezes ("jump" update).
-    /// Its stencil through `mid` is monotone only if d[p] <= d[mid], and cells freeze in
-    /// non-decreasing order, so that can only happen on a tie: skip everything else.
+    /// scikit-fmm also re-solves the cell `n2` two steps away once `p` freezes ("jump" update).
+    /// Its stencil through the cell between is monotone only if d[p] <= d[between], and cells
+    /// freeze in non-decreasing order, so that can only happen on a tie, which `relax` tests
+    /// on the value it has loaded anyway.
     #[inline(always)]
-    fn relax_far(&mut self, v: f32, mid: usize, n2: usize, pushes: &mut usize) {
+    fn relax_far(&mut self, n2: usize, pushes: &mut usize) {
         let x = self.d[n2];
-        if self.d[mid] == v && x.is_sign_negative() && x > -INF {
+        if x.is_sign_negative() && x > -INF {
             let t = update(&self.d, n2, self.pw, true);
-            self.offer(n2, t, pushes);
+            self.offer(n2, x, t, pushes);
         }
     }
 
@@ -255,12 +258,6 @@ impl FastMarcher {
             self.relax(p + 1, p, v, second, &mut pushes);
             self.relax(p - pw, p, v, second, &mut pushes);
             self.relax(p + pw, p, v, second, &mut pushes);
-            if second {
-                self.relax_far(v, p - 1, p - 2, &mut pushes);
-                self.relax_far(v, p + 1, p + 2, &mut pushes);
-                self.relax_far(v, p - pw, p - 2 * pw, &mut pushes);
-                self.relax_far(v, p + pw, p + 2 * pw, &mut pushes);
-            }
         }
         // Cells left in the band by an early stop are not final: report them unreachable.
         if stats.hit_limit || stats.reached_target {
