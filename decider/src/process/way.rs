@@ -57,8 +57,9 @@ pub(super) fn choose(
 const MOUNTED_HIGH: [u8; 1] = [mfnp_shared::category::TV_MONITOR];
 
 /// The camera tilt (whole tilts) for `way`: `down_tilt` while the way is down, for a flight down
-/// seen from near its head; for a target mounted high only while a flight down is looked for or
-/// walked to (`for_flight`), as a tilted camera does not see it. Level otherwise.
+/// seen from near its head; for a target mounted high only while a flight down is walked to or
+/// (with `decider.tilt_seeking_mounted_high`, the default) looked for (`for_flight`), as a
+/// tilted camera does not see it. Level otherwise.
 pub(super) fn camera_tilt(way: Way, for_flight: bool, target: u8, down_tilt: i8) -> i8 {
     let down = matches!(
         way,

@@ -174,7 +174,8 @@ impl FastMarcher {
     }
 
     /// Recompute a non-final, non-blocked neighbour `n` of the cell `p` just frozen at `v`
-    /// (sign bit set) and keep the smaller value.
+    /// (sign bit set) and keep the smaller value; for a frozen neighbour tied with `p`, the
+    /// jump update beyond it instead.
     #[inline(always)]
     fn relax(&mut self, n: usize, p: usize, v: f32, second: bool, pushes: &mut usize) {
         let x = self.d[n];
@@ -183,19 +184,26 @@ impl FastMarcher {
             // its stencil is the one-axis answer through `p`: no quadratic to solve. (Testing
             // for far cells first, before the sign, measured 15 % slower.)
             let t = if x == -INF {
-                first_reach(&self.d, p, n, v, second)
+                let t = first_reach(&self.d, p, n, v, second);
+                debug_assert_eq!(
+                    t.to_bits(),
+                    update(&self.d, n, self.pw, second).to_bits(),
+                    "a far cell with another frozen neighbour"
+                );
+                t
             } else {
                 update(&self.d, n, self.pw, second)
             };
             self.offer(n, x, t, pushes);
         } else if second && x == v {
             // A frozen neighbour tied with `p`: the "jump" update beyond it (see `relax_far`).
-            self.relax_far((2 * n).wrapping_sub(p), pushes);
+            // `n` is frozen, so not a pad: the cell beyond it is at worst in the second pad.
+            self.relax_far(2 * n - p, pushes);
         }
     }
 
-    /// Keep `t` if it improves cell `n`, which holds `x`; the encoding makes `t < -x` false for frozen
-    /// (x >= 0) and blocked (x = +inf) cells.
+    /// Keep `t` if it improves cell `n`, which holds `x`; the encoding makes `t < -x` false
+    /// for frozen (x >= 0) and blocked (x = +inf) cells.
     #[inline(always)]
     fn offer(&mut self, n: usize, x: f32, t: f32, pushes: &mut usize) {
         if t < -x {
@@ -208,8 +216,8 @@ impl FastMarcher {
 
     /// scikit-fmm also re-solves the cell `n2` two steps away once `p` freezes ("jump" update).
     /// Its stencil through the cell between is monotone only if d[p] <= d[between], and cells
-    /// freeze in non-decreasing order, so that can only happen on a tie, which `relax` tests
-    /// on the value it has loaded anyway.
+    /// freeze in non-decreasing order (to within a bucket of the untidy queue), so that can
+    /// only happen on a tie, which `relax` tests on the value it has loaded anyway.
     #[inline(always)]
     fn relax_far(&mut self, n2: usize, pushes: &mut usize) {
         let x = self.d[n2];

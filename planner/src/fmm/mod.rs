@@ -13,8 +13,10 @@
 //!
 //! Speed structure: one padded f32 state array (sign bit = not final, no bounds checks), an
 //! untidy bucket queue (Yatziv et al.: buckets of 1/256 cell, first in first out inside one,
-//! intrusive linked lists so a cell is queued once and nothing stale is popped), and the "jump"
-//! re-solve of scikit-fmm reduced to ties (the only case where it can change anything).
+//! intrusive linked lists so a cell is queued once and nothing stale is popped), the "jump"
+//! re-solve of scikit-fmm reduced to ties (the only case where it can change anything), and a
+//! far cell's first value taken as the one-axis answer through the cell that reached it (no
+//! full stencil for about half of all updates).
 //! Measured on this host: the untidy queue is 1.35x faster than the exact two-level queue it
 //! replaced (a ring of vectors with a small heap for the current bucket: half the branch
 //! mispredictions), with the same accuracy against scikit-fmm. Measured and dropped: a radix

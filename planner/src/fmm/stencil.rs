@@ -91,7 +91,7 @@ fn solve(x: Term, y: Term) -> f32 {
 #[inline(always)]
 pub fn first_reach(d: &[f32], p: usize, n: usize, v: f32, second: bool) -> f32 {
     // The cell on the far side of `p` from `n`; pads keep it in the array.
-    let v2 = frozen_value(d[(2 * p).wrapping_sub(n)]);
+    let v2 = frozen_value(d[2 * p - n]);
     if second && v2 <= v {
         v + (v - v2) * (1.0 / 3.0) + 2.0 / 3.0
     } else {
@@ -142,13 +142,22 @@ mod tests {
     #[test]
     fn first_reach_matches_the_full_stencil() {
         let pw = 7;
-        for (v, v2) in [(3.0f32, 2.1f32), (3.0, 3.5), (0.0, INF), (12.75, 12.0)] {
-            for (step, second, behind) in [
-                (1usize, true, true),
-                (pw, true, false),
-                (1, false, false),
-                (pw, false, true),
-            ] {
+        // The cell beyond `p`: frozen below, above or tied with `v`, blocked (+inf), far
+        // (-inf) or queued (a negated tentative value).
+        for (v, beyond_value) in [
+            (3.0f32, 2.1f32),
+            (3.0, 3.5),
+            (3.0, 3.0),
+            (12.75, 12.0),
+            (0.0, INF),
+            (2.0, -INF),
+            (2.0, -1.5),
+        ] {
+            let cases = [1usize, pw]
+                .into_iter()
+                .flat_map(|step| [(step, true), (step, false)])
+                .flat_map(|(step, second)| [(step, second, true), (step, second, false)]);
+            for (step, second, behind) in cases {
                 // Far / open cells hold -inf, frozen ones their value.
                 let mut d = vec![-INF; pw * pw];
                 let n = 3 * pw + 3;
@@ -158,10 +167,14 @@ mod tests {
                     (n + step, n + 2 * step)
                 };
                 d[p] = v;
-                d[beyond] = if v2 == INF { -INF } else { v2 };
+                d[beyond] = beyond_value;
                 let full = update(&d, n, pw, second);
                 let short = first_reach(&d, p, n, v, second);
-                assert_eq!(full.to_bits(), short.to_bits(), "v {v} v2 {v2} step {step}");
+                assert_eq!(
+                    full.to_bits(),
+                    short.to_bits(),
+                    "v {v} beyond {beyond_value} step {step} second {second} behind {behind}"
+                );
             }
         }
     }

@@ -33,12 +33,11 @@ pub struct DeciderConfig {
     /// For a target mounted high (a TV) only while a flight down is walked to, or looked for
     /// when `tilt_seeking_mounted_high` is on.
     pub down_tilt_deg: f32,
-    /// Tilt for a target mounted high while a flight down is looked for (seeking stairs), not
-    /// only while one is walked to. On: a seek starts as soon as the decision would fire with
-    /// no flight mapped, while the floor is still being explored, and tilted the robot can walk
-    /// past the TV (val 00113); but level, flights down are found later: off won 00113 and lost
-    /// three other-floor TV searches on val (`out/val44`), and changed nothing on tuning
-    /// buildings 0..32 (`out/sweep44`).
+    /// For a target mounted high, tilt while a flight down is looked for (seeking stairs), not
+    /// only while one is walked to. On (default): flights down are found sooner. Off: the
+    /// camera stays level while the floor is still explored, so a TV on it can be seen; off
+    /// won val 00113 but lost three other-floor TV searches (`out/val44`), and changed nothing
+    /// on tuning buildings 0..32 (`out/sweep44`).
     pub tilt_seeking_mounted_high: bool,
     /// Re-select the exploration goal every N steps.
     pub replan_every: u32,
