@@ -45,7 +45,13 @@ fn axis_term(d: &[f32], p: usize, s: usize, second: bool) -> Term {
     } else {
         (b, d[p + 2 * s])
     };
-    let v2 = frozen_value(v2);
+    term(v1, v2, second)
+}
+
+/// The term through an upwind value `v1` with `beyond` (raw state) the next cell on that side.
+#[inline(always)]
+fn term(v1: f32, beyond: f32, second: bool) -> Term {
+    let v2 = frozen_value(beyond);
     if second && v2 <= v1 && v1 < INF {
         // (4 v1 - v2) / 3 written as an offset from v1 so f32 rounding stays unbiased far
         // from the source.
@@ -59,6 +65,12 @@ fn axis_term(d: &[f32], p: usize, s: usize, second: bool) -> Term {
             centre: v1,
         }
     }
+}
+
+/// The answer with only `x` upwind: centre + 1 / sqrt(alpha).
+#[inline(always)]
+fn one_axis(x: Term) -> f32 {
+    x.centre + if x.alpha == 1.0 { 1.0 } else { 2.0 / 3.0 }
 }
 
 /// Solve sum alpha_k (t - centre_k)^2 = 1 over the upwind axes.
@@ -86,17 +98,11 @@ fn solve(x: Term, y: Term) -> f32 {
 }
 
 /// Tentative distance of padded cell `n` whose only frozen neighbour is `p`, frozen at `v`:
-/// the one-axis answer of [`update`], bit for bit (second order when the cell beyond `p` is
-/// frozen and not larger).
+/// what [`update`] gives with one axis upwind, from the same term, without reading the rest.
 #[inline(always)]
 pub fn first_reach(d: &[f32], p: usize, n: usize, v: f32, second: bool) -> f32 {
     // The cell on the far side of `p` from `n`; pads keep it in the array.
-    let v2 = frozen_value(d[2 * p - n]);
-    if second && v2 <= v {
-        v + (v - v2) * (1.0 / 3.0) + 2.0 / 3.0
-    } else {
-        v + 1.0
-    }
+    one_axis(term(v, d[2 * p - n], second))
 }
 
 /// Tentative distance of padded cell `p` from its frozen neighbours (+inf if none).
