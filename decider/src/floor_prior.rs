@@ -19,13 +19,46 @@ pub enum FloorKind {
     Upper,
 }
 
-/// The floor a target is usually found on; `None` where it is found on any (chair, plant,
-/// toilet: bathrooms are on every floor).
-pub fn usual_floor(target: u8) -> Option<FloorKind> {
-    match target {
-        category::BED => Some(FloorKind::Upper),
-        category::SOFA | category::TV_MONITOR => Some(FloorKind::Ground),
-        _ => None,
+/// Which targets are usually on which kind of floor (`decider.ground_floor_targets`,
+/// `decider.upper_floor_targets`); a target on neither is found on any floor (a chair, a
+/// plant, a toilet: bathrooms are on every floor).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct UsualFloors {
+    pub ground: CategorySet,
+    pub upper: CategorySet,
+}
+
+impl Default for UsualFloors {
+    /// A house: the sofa and the TV in the living room downstairs, the bed upstairs.
+    fn default() -> Self {
+        Self {
+            ground: CategorySet::from_ids([category::SOFA, category::TV_MONITOR]),
+            upper: CategorySet::from_ids([category::BED]),
+        }
+    }
+}
+
+impl UsualFloors {
+    /// From category names; unknown names are left out (the config check reports them).
+    pub fn from_names(ground: &[String], upper: &[String]) -> Self {
+        let set = |names: &[String]| {
+            CategorySet::from_ids(names.iter().filter_map(|n| category::id_of(n)))
+        };
+        Self {
+            ground: set(ground),
+            upper: set(upper),
+        }
+    }
+
+    /// The floor a target is usually found on; `None` where it is found on any.
+    pub fn of(self, target: u8) -> Option<FloorKind> {
+        if self.upper.contains(target) {
+            Some(FloorKind::Upper)
+        } else if self.ground.contains(target) {
+            Some(FloorKind::Ground)
+        } else {
+            None
+        }
     }
 }
 
@@ -57,11 +90,11 @@ pub fn floor_kind(seen: CategorySet, top_floor: bool) -> Option<FloorKind> {
 /// P("search another floor now?"). The target seen here: 0.1. Its usual floor known and the
 /// current floor's kind told: 0.25 when they match, 0.85 when they do not. Otherwise the
 /// co-occurrence stand-in ([`crate::prior::floor_change_prior`], 0.3..0.7).
-pub fn floor_change_p(target: u8, seen: CategorySet, top_floor: bool) -> f32 {
+pub fn floor_change_p(usual: UsualFloors, target: u8, seen: CategorySet, top_floor: bool) -> f32 {
     if seen.contains(target) {
         return 0.1;
     }
-    match (usual_floor(target), floor_kind(seen, top_floor)) {
+    match (usual.of(target), floor_kind(seen, top_floor)) {
         (Some(u), Some(k)) if u == k => 0.25,
         (Some(_), Some(_)) => 0.85,
         _ => crate::prior::floor_change_prior(target, seen),
@@ -70,8 +103,13 @@ pub fn floor_change_p(target: u8, seen: CategorySet, top_floor: bool) -> f32 {
 
 /// The way to the target's usual floor: down to the ground floor, up to the bedrooms; `None`
 /// when it has none, or the robot is already on a floor of that kind.
-pub fn way_to_usual_floor(target: u8, seen: CategorySet, top_floor: bool) -> Option<Direction> {
-    let usual = usual_floor(target)?;
+pub fn way_to_usual_floor(
+    usual: UsualFloors,
+    target: u8,
+    seen: CategorySet,
+    top_floor: bool,
+) -> Option<Direction> {
+    let usual = usual.of(target)?;
     if floor_kind(seen, top_floor) == Some(usual) {
         return None;
     }
@@ -86,6 +124,12 @@ mod tests {
     use super::*;
     use category::*;
 
+    /// The default household layout.
+    #[allow(non_snake_case)]
+    fn H() -> UsualFloors {
+        UsualFloors::default()
+    }
+
     fn seen(ids: &[u8]) -> CategorySet {
         CategorySet::from_ids(ids.iter().copied())
     }
@@ -94,11 +138,14 @@ mod tests {
     fn a_kitchen_floor_without_the_bed_sends_the_robot_up() {
         let kitchen = seen(&[REFRIGERATOR, OVEN, TABLE]);
         assert_eq!(floor_kind(kitchen, false), Some(FloorKind::Ground));
-        assert_eq!(floor_change_p(BED, kitchen, false), 0.85);
-        assert_eq!(way_to_usual_floor(BED, kitchen, false), Some(Direction::Up));
+        assert_eq!(floor_change_p(H(), BED, kitchen, false), 0.85);
+        assert_eq!(
+            way_to_usual_floor(H(), BED, kitchen, false),
+            Some(Direction::Up)
+        );
         // The sofa usually is here: stay.
-        assert_eq!(floor_change_p(SOFA, seen(&[OVEN]), false), 0.25);
-        assert_eq!(way_to_usual_floor(SOFA, seen(&[OVEN]), false), None);
+        assert_eq!(floor_change_p(H(), SOFA, seen(&[OVEN]), false), 0.25);
+        assert_eq!(way_to_usual_floor(H(), SOFA, seen(&[OVEN]), false), None);
     }
 
     #[test]
@@ -108,14 +155,14 @@ mod tests {
             Some(FloorKind::Upper)
         );
         assert_eq!(floor_kind(seen(&[SINK]), true), Some(FloorKind::Upper));
-        assert_eq!(floor_change_p(SOFA, seen(&[BED]), false), 0.85);
+        assert_eq!(floor_change_p(H(), SOFA, seen(&[BED]), false), 0.85);
         assert_eq!(
-            way_to_usual_floor(TV_MONITOR, seen(&[]), true),
+            way_to_usual_floor(H(), TV_MONITOR, seen(&[]), true),
             Some(Direction::Down)
         );
         // Unknown floor: the usual floor's way still holds.
         assert_eq!(
-            way_to_usual_floor(SOFA, seen(&[]), false),
+            way_to_usual_floor(H(), SOFA, seen(&[]), false),
             Some(Direction::Down)
         );
     }
@@ -125,10 +172,35 @@ mod tests {
         let mixed = seen(&[BED, OVEN]);
         assert_eq!(floor_kind(mixed, false), None);
         assert_eq!(
-            floor_change_p(SOFA, mixed, false),
+            floor_change_p(H(), SOFA, mixed, false),
             crate::prior::floor_change_prior(SOFA, mixed)
         );
-        assert_eq!(way_to_usual_floor(CHAIR, seen(&[OVEN]), false), None);
-        assert_eq!(floor_change_p(SOFA, seen(&[SOFA, BED]), true), 0.1);
+        assert_eq!(way_to_usual_floor(H(), CHAIR, seen(&[OVEN]), false), None);
+        assert_eq!(floor_change_p(H(), SOFA, seen(&[SOFA, BED]), true), 0.1);
+    }
+
+    #[test]
+    fn a_layout_from_the_config_moves_or_frees_a_target() {
+        let names = |v: &[&str]| v.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+        // TVs on any floor, the sofa upstairs ("unicorn" is left out; the config check says so).
+        let u = UsualFloors::from_names(&names(&["unicorn"]), &names(&["bed", "sofa"]));
+        let kitchen = seen(&[OVEN]);
+        assert_eq!(u.of(TV_MONITOR), None);
+        assert_eq!(way_to_usual_floor(u, TV_MONITOR, kitchen, false), None);
+        assert_eq!(
+            floor_change_p(u, TV_MONITOR, kitchen, false),
+            crate::prior::floor_change_prior(TV_MONITOR, kitchen)
+        );
+        assert_eq!(floor_change_p(u, SOFA, kitchen, false), 0.85);
+        assert_eq!(
+            way_to_usual_floor(u, SOFA, kitchen, false),
+            Some(Direction::Up)
+        );
+        // The config's default lists say what the code's default says.
+        let d = mfnp_shared::config::Config::default().decider;
+        assert_eq!(
+            UsualFloors::from_names(&d.ground_floor_targets, &d.upper_floor_targets),
+            H()
+        );
     }
 }

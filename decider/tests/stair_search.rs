@@ -236,3 +236,25 @@ fn a_tv_search_seeking_stairs_tilts_the_camera_only_when_configured_to() {
         assert_eq!(tilt, Some(want), "tilt while seeking: {tilt_seeking}");
     }
 }
+
+#[test]
+fn a_tv_search_seeking_stairs_glances_level_on_schedule() {
+    // Tilted while seeking, but level for 3 of every 10 steps.
+    let mut cfg = Config::default();
+    cfg.decider.look_around_deg = 0.0;
+    cfg.decider.down_tilt_deg = -30.0;
+    cfg.decider.stair.threshold = 0.0;
+    cfg.decider.seek_glance_every_steps = 10;
+    cfg.decider.seek_glance_steps = 3;
+    let mut policy = Policy::new(PolicyConfig::from_config(&cfg, false));
+    let f = floor();
+    // (The decision window closes at step 300, `margin_end`.)
+    let tilts: Vec<i8> = (280..300)
+        .map(|step| step_for(&mut policy, &f, step, 0.0, category::TV_MONITOR).camera_tilt)
+        .collect();
+    // The first steps decide to seek; from then on the schedule holds.
+    let want: Vec<i8> = (290..300)
+        .map(|s| if s % 10 < 3 { 0 } else { -1 })
+        .collect();
+    assert_eq!(&tilts[10..], &want[..], "tilts {tilts:?}");
+}

@@ -311,14 +311,22 @@ impl Policy {
             .stair
             .terms
             .llm
-            .then(|| crate::floor_prior::way_to_usual_floor(inp.target, seen, top_floor))
+            .then(|| {
+                crate::floor_prior::way_to_usual_floor(
+                    self.cfg.usual_floors,
+                    inp.target,
+                    seen,
+                    top_floor,
+                )
+            })
             .flatten();
         let way = way::choose(
             on_the_way,
             way::unvisited_direction(&self.visited_z, inp.floor_z),
             usual,
         );
-        let for_flight = (self.seek_stairs && self.cfg.tilt_seeking_mounted_high)
+        let glance = way::glancing(step, self.cfg.seek_glance);
+        let for_flight = (self.seek_stairs && self.cfg.tilt_seeking_mounted_high && !glance)
             || on_the_way == Some(Direction::Down);
         self.tilt = way::camera_tilt(way, for_flight, inp.target, self.cfg.down_tilt);
         let region = region_among(
@@ -348,7 +356,12 @@ impl Policy {
             let (p_llm, p_source) = match self.llm_floor_p {
                 Some(p) => (p, PSource::Llm),
                 None => (
-                    crate::floor_prior::floor_change_p(inp.target, seen, top_floor),
+                    crate::floor_prior::floor_change_p(
+                        self.cfg.usual_floors,
+                        inp.target,
+                        seen,
+                        top_floor,
+                    ),
                     PSource::Prior,
                 ),
             };

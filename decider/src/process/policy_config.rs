@@ -5,6 +5,7 @@ use mfnp_planner::frontier::FrontierParams;
 use mfnp_shared::config::Config;
 
 use crate::candidates::SelectorConfig;
+use crate::floor_prior::UsualFloors;
 use crate::inter_floor::InterFloorConfig;
 use crate::spent::SpentConfig;
 use crate::stair_policy::{StairPolicyConfig, TermSwitches};
@@ -54,6 +55,9 @@ pub struct PolicyConfig {
     pub down_tilt: i8,
     /// Tilt for a target mounted high while seeking stairs too (not only walking to them).
     pub tilt_seeking_mounted_high: bool,
+    pub usual_floors: UsualFloors,
+    /// Level glances while seeking with that tilt: (every, length) in steps; every 0 = none.
+    pub seek_glance: (u32, u32),
 }
 
 impl PolicyConfig {
@@ -131,6 +135,8 @@ impl PolicyConfig {
             look_on_new_floor: d.look_on_new_floor,
             down_tilt: (d.down_tilt_deg / 30.0).round().clamp(-2.0, 0.0) as i8,
             tilt_seeking_mounted_high: d.tilt_seeking_mounted_high,
+            seek_glance: (d.seek_glance_every_steps, d.seek_glance_steps),
+            usual_floors: UsualFloors::from_names(&d.ground_floor_targets, &d.upper_floor_targets),
         }
     }
 }

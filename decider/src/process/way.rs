@@ -72,6 +72,11 @@ pub(super) fn camera_tilt(way: Way, for_flight: bool, target: u8, down_tilt: i8)
     }
 }
 
+/// Whether `step` falls in a level glance of the schedule (every, length); every 0 = never.
+pub(super) fn glancing(step: u32, (every, length): (u32, u32)) -> bool {
+    every > 0 && step % every < length
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -39,6 +39,17 @@ pub struct DeciderConfig {
     /// won val 00113 but lost three other-floor TV searches (`out/val44`), and changed nothing
     /// on tuning buildings 0..32 (`out/sweep44`).
     pub tilt_seeking_mounted_high: bool,
+    /// With `tilt_seeking_mounted_high` on, level the camera for `seek_glance_steps` of every
+    /// this many steps while seeking stairs for a target mounted high, so a TV on the floor
+    /// being left can still be seen (two LOOK actions a glance); 0: never.
+    pub seek_glance_every_steps: u32,
+    pub seek_glance_steps: u32,
+    /// The floor prior's usual floors (`decider/src/floor_prior.rs`): targets usually found on
+    /// the ground floor (living room, kitchen) and on an upper floor (bedrooms), by category
+    /// name. A target in neither list is found on any floor. A building laid out otherwise (an
+    /// office, a house with the living room upstairs) sets its own.
+    pub ground_floor_targets: Vec<String>,
+    pub upper_floor_targets: Vec<String>,
     /// Re-select the exploration goal every N steps.
     pub replan_every: u32,
     /// Drop frontier goals that going there did not clear: reached twice, or held for a
@@ -91,6 +102,10 @@ impl Default for DeciderConfig {
             look_on_new_floor: true,
             down_tilt_deg: -30.0,
             tilt_seeking_mounted_high: true,
+            seek_glance_every_steps: 0,
+            seek_glance_steps: 8,
+            ground_floor_targets: vec!["sofa".into(), "tv_monitor".into()],
+            upper_floor_targets: vec!["bed".into()],
             replan_every: 10,
             spent_goals: true,
             seek_stairs: true,
@@ -253,6 +268,37 @@ impl DeciderConfig {
         }
         if s.timeout_steps == 0 {
             p.add("decider.stair.timeout_steps", "must be >= 1");
+        }
+        if self.seek_glance_every_steps > 0
+            && self.seek_glance_steps >= self.seek_glance_every_steps
+        {
+            p.add(
+                "decider.seek_glance_steps",
+                "must be < seek_glance_every_steps (or that 0)",
+            );
+        }
+        for (key, names) in [
+            ("decider.ground_floor_targets", &self.ground_floor_targets),
+            ("decider.upper_floor_targets", &self.upper_floor_targets),
+        ] {
+            for n in names {
+                if crate::category::id_of(n)
+                    .and_then(crate::category::object_index)
+                    .is_none()
+                {
+                    p.add(key, format!("{n:?} is not an object category"));
+                }
+            }
+        }
+        if let Some(n) = self
+            .ground_floor_targets
+            .iter()
+            .find(|n| self.upper_floor_targets.contains(n))
+        {
+            p.add(
+                "decider.upper_floor_targets",
+                format!("{n:?} is in ground_floor_targets too"),
+            );
         }
         p.range("decider.alpha", self.alpha as f64, 0.0, 1000.0);
         p.range(

@@ -78,3 +78,37 @@ fn every_config_in_the_repo_loads() {
         "expected the example and the real-time configs, found {n}"
     );
 }
+
+#[test]
+fn usual_floor_targets_must_be_objects_on_one_list() {
+    let text = "[decider]\nground_floor_targets = [\"sofa\", \"unicorn\", \"wall\"]\nupper_floor_targets = [\"bed\", \"sofa\"]\n";
+    let err = Config::parse(text, "t").unwrap_err();
+    let s = err.to_string();
+    for want in [
+        "\"unicorn\"",
+        "\"wall\"",
+        "\"sofa\" is in ground_floor_targets too",
+    ] {
+        assert!(s.contains(want), "{want} missing in {s}");
+    }
+    let ok = "[decider]\nground_floor_targets = [\"sofa\"]\nupper_floor_targets = [\"bed\", \"tv_monitor\"]\n";
+    assert!(Config::parse(ok, "t").is_ok());
+}
+
+#[test]
+fn glances_must_be_shorter_than_their_period() {
+    let err = Config::parse(
+        "[decider]\nseek_glance_every_steps = 8\nseek_glance_steps = 8\n",
+        "t",
+    )
+    .unwrap_err();
+    assert!(
+        err.to_string().contains("decider.seek_glance_steps"),
+        "{err}"
+    );
+    assert!(Config::parse(
+        "[decider]\nseek_glance_every_steps = 0\nseek_glance_steps = 8\n",
+        "t"
+    )
+    .is_ok());
+}
