@@ -1,6 +1,7 @@
 //! A hand-written FLOOR prior: which floor of a house a target usually is on, and what the floor
 //! the robot is on looks like. Common household layout written down by hand (living room and
-//! kitchen on the ground floor, bedrooms upstairs), not an LLM's output and not fitted to data.
+//! kitchen on the ground floor, bedrooms upstairs), not an LLM's output and not fitted to data;
+//! which targets belong downstairs or upstairs is configurable ([`UsualFloors`]).
 //! * P_LLM, "search another floor now?" ([`floor_change_p`]), when no LLM answer is there;
 //! * which way to go ([`way_to_usual_floor`]): the LLM is not asked that, so this holds
 //!   with an answer too (and is off with the LLM term, in the `mfnp-no-llm` ablation).

@@ -55,6 +55,7 @@ pub struct PolicyConfig {
     pub down_tilt: i8,
     /// Tilt for a target mounted high while seeking stairs too (not only walking to them).
     pub tilt_seeking_mounted_high: bool,
+    /// The floor prior's lists of targets usually downstairs / upstairs.
     pub usual_floors: UsualFloors,
     /// Level glances while seeking with that tilt: (every, length) in steps; every 0 = none.
     pub seek_glance: (u32, u32),

@@ -43,6 +43,7 @@ pub struct DeciderConfig {
     /// this many steps while seeking stairs for a target mounted high, so a TV on the floor
     /// being left can still be seen (two LOOK actions a glance); 0: never.
     pub seek_glance_every_steps: u32,
+    /// Steps of each glance (at the start of its period), < `seek_glance_every_steps`.
     pub seek_glance_steps: u32,
     /// The floor prior's usual floors (`decider/src/floor_prior.rs`): targets usually found on
     /// the ground floor (living room, kitchen) and on an upper floor (bedrooms), by category
