@@ -43,7 +43,7 @@ pub(crate) fn lay_goal(
                 nearest_free(mask, known, map, goal.x, goal.y);
             }
             if let Some(sight) = sight {
-                keep_in_sight(mask, known, map, goal, sight);
+                keep_in_sight(mask, known, |i| trav[i] != 0, map, goal, sight);
             }
         }
     }
@@ -95,11 +95,14 @@ pub(crate) fn nearest_reached(
 
 /// Drops the cells of an object goal's `mask` that the object is hidden from. When that would
 /// leave none, the `known` cells within [`SIGHT_DISC_M`] of the goal point that it is in sight
-/// from stand in; when there are none either, `mask` stays as it was (a map that hides the
-/// object from everywhere near it is more likely wrong than the object).
+/// from stand in; failing those, the `open` ones (free or not yet explored: an object seen
+/// through a door, its room unexplored, is approached through the door and not from the far
+/// side of the wall it stands against); when there are none either, `mask` stays as it was (a
+/// map that hides the object from everywhere near it is more likely wrong than the object).
 fn keep_in_sight(
     mask: &mut [u8],
     known: impl Fn(usize) -> bool,
+    open: impl Fn(usize) -> bool,
     map: &MapView,
     goal: &GoalSpec,
     sight: &Sight,
@@ -134,12 +137,17 @@ fn keep_in_sight(
         return;
     }
     let reach = SIGHT_DISC_M.max(goal.radius_m);
-    let in_sight = || {
+    let in_sight = |usable: &dyn Fn(usize) -> bool| {
         disc_cells(map, goal.x, goal.y, reach)
             .map(|(r, c)| r * cols + c)
-            .filter(|&i| known(i) && sees(i))
+            .filter(move |&i| usable(i) && sees(i))
+            .collect::<Vec<_>>()
     };
-    if in_sight().next().is_none() {
+    let (cells, explored) = match in_sight(&known) {
+        cells if !cells.is_empty() => (cells, true),
+        _ => (in_sight(&open), false),
+    };
+    if cells.is_empty() {
         tracing::debug!(
             hidden,
             "object hidden from every goal cell near it; goal kept"
@@ -147,14 +155,13 @@ fn keep_in_sight(
         return;
     }
     mask.fill(0);
-    let mut n = 0;
-    for i in in_sight() {
+    for &i in &cells {
         mask[i] = 1;
-        n += 1;
     }
     tracing::debug!(
         hidden,
-        in_sight = n,
+        in_sight = cells.len(),
+        explored,
         "object hidden from its goal disc; goal moved into sight"
     );
 }

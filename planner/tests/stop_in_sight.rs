@@ -30,9 +30,14 @@ fn tv_against_a_wall() -> (Vec<u8>, Vec<u8>, Vec<u8>) {
 }
 
 /// Drives the discrete agent from behind the wall (row 70, column 50) towards the TV cell nearest
-/// to it; returns where it STOPped (x, y in metres), if it did within 300 steps.
-fn stop_position(stop_in_sight: bool) -> Option<(f32, f32)> {
-    let (obstacle, explored, labelled) = tv_against_a_wall();
+/// to it; returns where it STOPped (x, y in metres), if it did within 300 steps. With
+/// `tv_room_explored` false, only the agent's side of the wall (rows 50 and up) is explored:
+/// the TV was seen through the doorway.
+fn stop_position(stop_in_sight: bool, tv_room_explored: bool) -> Option<(f32, f32)> {
+    let (obstacle, mut explored, labelled) = tv_against_a_wall();
+    if !tv_room_explored {
+        explored[..50 * N].fill(0);
+    }
     let map = MapView {
         explored: Some(&explored),
         object_frames: Some(&labelled),
@@ -68,14 +73,25 @@ fn stop_position(stop_in_sight: bool) -> Option<(f32, f32)> {
 
 #[test]
 fn without_the_sight_test_the_agent_stops_behind_the_wall() {
-    let (x, y) = stop_position(false).expect("stops");
+    let (x, y) = stop_position(false, true).expect("stops");
     assert!(y > 52.0 * 0.05, "stopped at ({x}, {y}), north of the wall");
 }
 
 #[test]
 fn an_object_against_a_wall_is_stopped_at_from_its_own_side() {
-    let (x, y) = stop_position(true).expect("stops");
+    let (x, y) = stop_position(true, true).expect("stops");
     // South of the stand, within the 1 m the view points of the object reach.
+    assert!(y < 40.0 * 0.05, "stopped at ({x}, {y})");
+    let off = (x - 50.5 * 0.05).hypot(y - 49.5 * 0.05);
+    assert!(off <= 1.05, "stopped {off} m from the goal point");
+}
+
+#[test]
+fn an_object_seen_through_a_door_is_approached_through_it() {
+    // Every explored cell near the TV is behind the wall: the unexplored ones in sight of it,
+    // through the doorway, stand in (tuning episodes 00033, 00205: the agent had stopped behind
+    // the wall).
+    let (x, y) = stop_position(true, false).expect("stops");
     assert!(y < 40.0 * 0.05, "stopped at ({x}, {y})");
     let off = (x - 50.5 * 0.05).hypot(y - 49.5 * 0.05);
     assert!(off <= 1.05, "stopped {off} m from the goal point");
