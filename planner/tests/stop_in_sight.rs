@@ -79,8 +79,11 @@ fn without_the_sight_test_the_agent_stops_behind_the_wall() {
 
 #[test]
 fn an_object_against_a_wall_is_stopped_at_from_its_own_side() {
-    let (x, y) = stop_position(true, true).expect("stops");
-    // South of the stand, within the 1 m the view points of the object reach.
+    assert_stopped_in_front_of_the_tv(stop_position(true, true).expect("stops"));
+}
+
+/// South of the stand, within the 1 m the view points of the object reach.
+fn assert_stopped_in_front_of_the_tv((x, y): (f32, f32)) {
     assert!(y < 40.0 * 0.05, "stopped at ({x}, {y})");
     let off = (x - 50.5 * 0.05).hypot(y - 49.5 * 0.05);
     assert!(off <= 1.05, "stopped {off} m from the goal point");
@@ -91,8 +94,5 @@ fn an_object_seen_through_a_door_is_approached_through_it() {
     // Every explored cell near the TV is behind the wall: the unexplored ones in sight of it,
     // through the doorway, stand in (tuning episodes 00033, 00205: the agent had stopped behind
     // the wall).
-    let (x, y) = stop_position(true, false).expect("stops");
-    assert!(y < 40.0 * 0.05, "stopped at ({x}, {y})");
-    let off = (x - 50.5 * 0.05).hypot(y - 49.5 * 0.05);
-    assert!(off <= 1.05, "stopped {off} m from the goal point");
+    assert_stopped_in_front_of_the_tv(stop_position(true, false).expect("stops"));
 }
