@@ -29,16 +29,6 @@ pub struct UsualFloors {
     pub upper: CategorySet,
 }
 
-impl Default for UsualFloors {
-    /// A house: the sofa and the TV in the living room downstairs, the bed upstairs.
-    fn default() -> Self {
-        Self {
-            ground: CategorySet::from_ids([category::SOFA, category::TV_MONITOR]),
-            upper: CategorySet::from_ids([category::BED]),
-        }
-    }
-}
-
 impl UsualFloors {
     /// From category names; unknown names are left out (the config check reports them).
     pub fn from_names(ground: &[String], upper: &[String]) -> Self {
@@ -125,10 +115,11 @@ mod tests {
     use super::*;
     use category::*;
 
-    /// The default household layout.
+    /// The config's default lists: a house.
     #[allow(non_snake_case)]
     fn H() -> UsualFloors {
-        UsualFloors::default()
+        let d = mfnp_shared::config::Config::default().decider;
+        UsualFloors::from_names(&d.ground_floor_targets, &d.upper_floor_targets)
     }
 
     fn seen(ids: &[u8]) -> CategorySet {
@@ -197,11 +188,16 @@ mod tests {
             way_to_usual_floor(u, SOFA, kitchen, false),
             Some(Direction::Up)
         );
-        // The config's default lists say what the code's default says.
-        let d = mfnp_shared::config::Config::default().decider;
+        // The config's default lists are a house: the sofa and the TV in the living room
+        // downstairs, the bed upstairs, the rest anywhere.
         assert_eq!(
-            UsualFloors::from_names(&d.ground_floor_targets, &d.upper_floor_targets),
-            H()
+            [BED, SOFA, TV_MONITOR, CHAIR].map(|t| H().of(t)),
+            [
+                Some(FloorKind::Upper),
+                Some(FloorKind::Ground),
+                Some(FloorKind::Ground),
+                None
+            ]
         );
     }
 }
