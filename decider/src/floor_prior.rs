@@ -2,8 +2,8 @@
 //! the robot is on looks like. Common household layout written down by hand (living room and
 //! kitchen on the ground floor, bedrooms upstairs), not an LLM's output and not fitted to data;
 //! which targets belong downstairs or upstairs is configurable ([`UsualFloors`]).
-//! * P_LLM, "search another floor now?" ([`floor_change_p`]), when no LLM answer is there;
-//! * which way to go ([`way_to_usual_floor`]): the LLM is not asked that, so this holds
+//! * P_LLM, "search another floor now?" ([`UsualFloors::floor_change_p`]), when no LLM answer is there;
+//! * which way to go ([`UsualFloors::way_to_usual_floor`]): the LLM is not asked that, so this holds
 //!   with an answer too (and is off with the LLM term, in the `mfnp-no-llm` ablation).
 
 use mfnp_shared::category;
@@ -51,6 +51,38 @@ impl UsualFloors {
             None
         }
     }
+
+    /// P("search another floor now?"). The target seen here: 0.1. Its usual floor known and the
+    /// current floor's kind told: 0.25 when they match, 0.85 when they do not. Otherwise the
+    /// co-occurrence stand-in ([`crate::prior::floor_change_prior`], 0.3..0.7).
+    pub fn floor_change_p(self, target: u8, seen: CategorySet, top_floor: bool) -> f32 {
+        if seen.contains(target) {
+            return 0.1;
+        }
+        match (self.of(target), floor_kind(seen, top_floor)) {
+            (Some(u), Some(k)) if u == k => 0.25,
+            (Some(_), Some(_)) => 0.85,
+            _ => crate::prior::floor_change_prior(target, seen),
+        }
+    }
+
+    /// The way to the target's usual floor: down to the ground floor, up to the bedrooms; `None`
+    /// when it has none, or the robot is already on a floor of that kind.
+    pub fn way_to_usual_floor(
+        self,
+        target: u8,
+        seen: CategorySet,
+        top_floor: bool,
+    ) -> Option<Direction> {
+        let usual = self.of(target)?;
+        if floor_kind(seen, top_floor) == Some(usual) {
+            return None;
+        }
+        Some(match usual {
+            FloorKind::Ground => Direction::Down,
+            FloorKind::Upper => Direction::Up,
+        })
+    }
 }
 
 /// Objects that place a floor: kitchen appliances and a sofa say ground floor, a bed says upper.
@@ -78,38 +110,6 @@ pub fn floor_kind(seen: CategorySet, top_floor: bool) -> Option<FloorKind> {
     }
 }
 
-/// P("search another floor now?"). The target seen here: 0.1. Its usual floor known and the
-/// current floor's kind told: 0.25 when they match, 0.85 when they do not. Otherwise the
-/// co-occurrence stand-in ([`crate::prior::floor_change_prior`], 0.3..0.7).
-pub fn floor_change_p(usual: UsualFloors, target: u8, seen: CategorySet, top_floor: bool) -> f32 {
-    if seen.contains(target) {
-        return 0.1;
-    }
-    match (usual.of(target), floor_kind(seen, top_floor)) {
-        (Some(u), Some(k)) if u == k => 0.25,
-        (Some(_), Some(_)) => 0.85,
-        _ => crate::prior::floor_change_prior(target, seen),
-    }
-}
-
-/// The way to the target's usual floor: down to the ground floor, up to the bedrooms; `None`
-/// when it has none, or the robot is already on a floor of that kind.
-pub fn way_to_usual_floor(
-    usual: UsualFloors,
-    target: u8,
-    seen: CategorySet,
-    top_floor: bool,
-) -> Option<Direction> {
-    let usual = usual.of(target)?;
-    if floor_kind(seen, top_floor) == Some(usual) {
-        return None;
-    }
-    Some(match usual {
-        FloorKind::Ground => Direction::Down,
-        FloorKind::Upper => Direction::Up,
-    })
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -130,14 +130,14 @@ mod tests {
     fn a_kitchen_floor_without_the_bed_sends_the_robot_up() {
         let kitchen = seen(&[REFRIGERATOR, OVEN, TABLE]);
         assert_eq!(floor_kind(kitchen, false), Some(FloorKind::Ground));
-        assert_eq!(floor_change_p(H(), BED, kitchen, false), 0.85);
+        assert_eq!(H().floor_change_p(BED, kitchen, false), 0.85);
         assert_eq!(
-            way_to_usual_floor(H(), BED, kitchen, false),
+            H().way_to_usual_floor(BED, kitchen, false),
             Some(Direction::Up)
         );
         // The sofa usually is here: stay.
-        assert_eq!(floor_change_p(H(), SOFA, seen(&[OVEN]), false), 0.25);
-        assert_eq!(way_to_usual_floor(H(), SOFA, seen(&[OVEN]), false), None);
+        assert_eq!(H().floor_change_p(SOFA, seen(&[OVEN]), false), 0.25);
+        assert_eq!(H().way_to_usual_floor(SOFA, seen(&[OVEN]), false), None);
     }
 
     #[test]
@@ -147,14 +147,14 @@ mod tests {
             Some(FloorKind::Upper)
         );
         assert_eq!(floor_kind(seen(&[SINK]), true), Some(FloorKind::Upper));
-        assert_eq!(floor_change_p(H(), SOFA, seen(&[BED]), false), 0.85);
+        assert_eq!(H().floor_change_p(SOFA, seen(&[BED]), false), 0.85);
         assert_eq!(
-            way_to_usual_floor(H(), TV_MONITOR, seen(&[]), true),
+            H().way_to_usual_floor(TV_MONITOR, seen(&[]), true),
             Some(Direction::Down)
         );
         // Unknown floor: the usual floor's way still holds.
         assert_eq!(
-            way_to_usual_floor(H(), SOFA, seen(&[]), false),
+            H().way_to_usual_floor(SOFA, seen(&[]), false),
             Some(Direction::Down)
         );
     }
@@ -164,11 +164,11 @@ mod tests {
         let mixed = seen(&[BED, OVEN]);
         assert_eq!(floor_kind(mixed, false), None);
         assert_eq!(
-            floor_change_p(H(), SOFA, mixed, false),
+            H().floor_change_p(SOFA, mixed, false),
             crate::prior::floor_change_prior(SOFA, mixed)
         );
-        assert_eq!(way_to_usual_floor(H(), CHAIR, seen(&[OVEN]), false), None);
-        assert_eq!(floor_change_p(H(), SOFA, seen(&[SOFA, BED]), true), 0.1);
+        assert_eq!(H().way_to_usual_floor(CHAIR, seen(&[OVEN]), false), None);
+        assert_eq!(H().floor_change_p(SOFA, seen(&[SOFA, BED]), true), 0.1);
     }
 
     #[test]
@@ -178,14 +178,14 @@ mod tests {
         let u = UsualFloors::from_names(&names(&["unicorn"]), &names(&["bed", "sofa"]));
         let kitchen = seen(&[OVEN]);
         assert_eq!(u.of(TV_MONITOR), None);
-        assert_eq!(way_to_usual_floor(u, TV_MONITOR, kitchen, false), None);
+        assert_eq!(u.way_to_usual_floor(TV_MONITOR, kitchen, false), None);
         assert_eq!(
-            floor_change_p(u, TV_MONITOR, kitchen, false),
+            u.floor_change_p(TV_MONITOR, kitchen, false),
             crate::prior::floor_change_prior(TV_MONITOR, kitchen)
         );
-        assert_eq!(floor_change_p(u, SOFA, kitchen, false), 0.85);
+        assert_eq!(u.floor_change_p(SOFA, kitchen, false), 0.85);
         assert_eq!(
-            way_to_usual_floor(u, SOFA, kitchen, false),
+            u.way_to_usual_floor(SOFA, kitchen, false),
             Some(Direction::Up)
         );
         // The config's default lists are a house: the sofa and the TV in the living room

@@ -312,12 +312,9 @@ impl Policy {
             .terms
             .llm
             .then(|| {
-                crate::floor_prior::way_to_usual_floor(
-                    self.cfg.usual_floors,
-                    inp.target,
-                    seen,
-                    top_floor,
-                )
+                self.cfg
+                    .usual_floors
+                    .way_to_usual_floor(inp.target, seen, top_floor)
             })
             .flatten();
         let way = way::choose(
@@ -356,12 +353,9 @@ impl Policy {
             let (p_llm, p_source) = match self.llm_floor_p {
                 Some(p) => (p, PSource::Llm),
                 None => (
-                    crate::floor_prior::floor_change_p(
-                        self.cfg.usual_floors,
-                        inp.target,
-                        seen,
-                        top_floor,
-                    ),
+                    self.cfg
+                        .usual_floors
+                        .floor_change_p(inp.target, seen, top_floor),
                     PSource::Prior,
                 ),
             };
