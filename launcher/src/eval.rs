@@ -1,4 +1,5 @@
-//! `mfnp eval --set SET --policy NAME --out DIR [--config FILE] [--jobs N] [--limit N] [--noisy]`
+//! `mfnp eval --set SET --policy NAME --out DIR [--config FILE] [--jobs N] [--limit N] [--noisy]
+//! [--realtime]`
 //!
 //! Reference policies (`oracle`, `random`) run in-process in the simulator. Every other policy is
 //! the real process graph in lockstep mode: `mfnp` (the full policy), `single-floor` (stair policy
@@ -6,7 +7,8 @@
 //! `mfnp-no-llm`. With `--jobs N` the set is split over N graphs under different prefixes (episode
 //! i goes to graph i mod N). Results are per-episode JSON lines (`DIR/results.jsonl`) and
 //! `DIR/summary.json` (sr, spl, dtg overall and per split). An interrupted run resumes: finished
-//! episodes are not run again.
+//! episodes are not run again. `--realtime` runs the graph in real time instead, one episode
+//! after another (`eval_realtime.rs`).
 
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -15,6 +17,7 @@ use mfnp_shared::config::{Config, RunMode};
 use mfnp_shared::runtime::{init_tracing, Shutdown};
 use mfnp_sim::{episode, metrics, policy, run_episodes, EpisodeResult};
 
+use crate::eval_realtime::{realtime_dir, run_realtime};
 use crate::supervisor::run_graph;
 
 pub const POLICIES: [&str; 8] = [
@@ -36,6 +39,7 @@ struct Args {
     jobs: usize,
     limit: u32,
     noisy: bool,
+    realtime: bool,
 }
 
 fn parse(args: &[String]) -> Result<Args, String> {
@@ -47,6 +51,7 @@ fn parse(args: &[String]) -> Result<Args, String> {
         jobs: 2,
         limit: 0,
         noisy: false,
+        realtime: false,
     };
     let mut it = args.iter();
     while let Some(k) = it.next() {
@@ -59,11 +64,18 @@ fn parse(args: &[String]) -> Result<Args, String> {
             "--jobs" => a.jobs = v()?.parse().map_err(|e| format!("--jobs: {e}"))?,
             "--limit" => a.limit = v()?.parse().map_err(|e| format!("--limit: {e}"))?,
             "--noisy" => a.noisy = true,
+            "--realtime" => a.realtime = true,
             other => return Err(format!("unknown argument {other:?}")),
         }
     }
     if a.set.is_empty() || a.policy.is_empty() || a.out.as_os_str().is_empty() {
         return Err("eval needs --set, --policy and --out".into());
+    }
+    if a.realtime && (a.policy == "oracle" || a.policy == "random") {
+        return Err(format!(
+            "--realtime runs the process graph; {:?} runs in the simulator alone",
+            a.policy
+        ));
     }
     if !POLICIES.contains(&a.policy.as_str()) {
         return Err(format!(
@@ -94,7 +106,7 @@ pub fn policy_config(base: &Config, policy: &str) -> Config {
     c
 }
 
-fn read_results(path: &Path) -> Vec<EpisodeResult> {
+pub(crate) fn read_results(path: &Path) -> Vec<EpisodeResult> {
     std::fs::read_to_string(path)
         .unwrap_or_default()
         .lines()
@@ -169,6 +181,14 @@ pub fn eval_command(args: &[String]) -> Result<(), String> {
     base.perception.noise.enabled |= a.noisy;
     let cfg = policy_config(&base, &a.policy);
     let shutdown = Shutdown::install();
+    if a.realtime {
+        let dir = realtime_dir(&a.out);
+        std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        let results = run_realtime(&cfg, &set.episodes, &a.set, &dir, shutdown)?;
+        let s = write_outputs(&a.out, &results)?;
+        print_summary(&a.policy, &a.set, &s, t0.elapsed().as_secs_f64());
+        return finished(shutdown, results.len(), set.episodes.len());
+    }
     let total = set.episodes.len();
     let jobs = a.jobs.min(total.max(1));
     let job_dirs: Vec<PathBuf> = (0..jobs).map(|j| a.out.join(format!("job{j}"))).collect();
@@ -236,14 +256,18 @@ pub fn eval_command(args: &[String]) -> Result<(), String> {
     if !failed.is_empty() {
         return Err(failed.join("; "));
     }
+    finished(shutdown, results.len(), set.episodes.len())
+}
+
+/// Ok when all `total` episodes (the set after `--limit`) have a result.
+fn finished(shutdown: Shutdown, done: usize, total: usize) -> Result<(), String> {
     if shutdown.requested() {
         return Err(format!(
-            "interrupted after {}/{total} episodes; run the same command again to resume",
-            results.len()
+            "interrupted after {done}/{total} episodes; run the same command again to resume"
         ));
     }
-    if results.len() < total.min(if a.limit > 0 { a.limit as usize } else { total }) {
-        return Err(format!("only {}/{total} episodes finished", results.len()));
+    if done < total {
+        return Err(format!("only {done}/{total} episodes finished"));
     }
     Ok(())
 }

@@ -1,7 +1,8 @@
 //! `mfnp`: one command for the whole graph.
 //!
 //! - `mfnp run [--config FILE]`: start and supervise the process graph.
-//! - `mfnp eval --set SET --policy NAME --out DIR [--config FILE] [--jobs N]`: run an episode set.
+//! - `mfnp eval --set SET --policy NAME --out DIR [--config FILE] [--jobs N] [--realtime]`: run an
+//!   episode set (in lockstep, or in real time).
 //! - `mfnp soak [--duration SECS] [--out DIR] [--robot IP:PORT]`: faults on a schedule, checks.
 //! - `mfnp record` / `mfnp replay` / `mfnp recording info`: MCAP recordings (docs/recording.md).
 //! - `mfnp contract`: print the message contract (docs/contract.md).
@@ -10,6 +11,7 @@
 
 mod child;
 mod eval;
+mod eval_realtime;
 mod profile;
 mod record;
 mod soak;
@@ -21,7 +23,7 @@ use mfnp_shared::config::Config;
 
 const USAGE: &str = "usage:
   mfnp run [--config FILE] [--prefix P] [--profile DIR]
-  mfnp eval --set val-mini|val|tune|START..END[:N,N...] --policy NAME --out DIR [--config FILE] [--jobs N] [--limit N] [--noisy]
+  mfnp eval --set val-mini|val|tune|START..END[:N,N...] --policy NAME --out DIR [--config FILE] [--jobs N] [--limit N] [--noisy] [--realtime]
     policies: oracle random mfnp single-floor mfnp-no-time mfnp-no-objects mfnp-no-explored mfnp-no-llm
   mfnp soak [--config FILE] [--duration SECS] [--out DIR] [--robot IP:PORT] [--seed N]
   mfnp record [--config FILE] [--out FILE.mcap] [--prefix P]

@@ -4,6 +4,7 @@
 pub mod frame_box;
 pub mod noise;
 mod process;
+pub mod realtime_score;
 pub mod replay;
 pub mod sanitize;
 pub mod segment;

@@ -88,6 +88,11 @@ pub fn run(cfg: &Config, shutdown: Shutdown) -> Result<(), String> {
                 continue;
             }
             awaiting = None;
+        } else if !lockstep {
+            // A real-time source may watch the planner (a scored episode ends on its STOP).
+            while let Some(cmd) = cmds.next() {
+                source.on_command(&cmd);
+            }
         }
         let mut produced = Ok(Poll::NotYet);
         let (mut seq, mut stamp) = (0, 0);

@@ -1,15 +1,21 @@
 //! Real-time simulation: the simulated camera renders what the emulated Go1 sees at a fixed
 //! frame rate, while the dog moves on its own clock under the go1-driver's UDP commands. Runs the
-//! first episode of the configured set (its building, start and target) with no end: this is the
-//! soak and latency mode, not an evaluation.
+//! first episode of the configured set (its building, start and target); with no end (the soak
+//! and latency mode), or with `sim.realtime_scored` until the planner stands at the target or
+//! the step budget is spent, scored into `sim.out_dir` (`mfnp eval --realtime`).
 
+use std::io::Write;
+use std::path::PathBuf;
 use std::sync::Arc;
 
 use mfnp_shared::config::Config;
-use mfnp_shared::msg::{CameraFrame, EpisodeStep, FRAME_FLAG_EPISODE_START};
+use mfnp_shared::msg::{
+    CameraFrame, EpisodeStep, NavCmd, CMD_FLAG_AT_TARGET, CMD_STAND, FRAME_FLAG_EPISODE_START,
+};
 use mfnp_sim::go1_emulator::{EmulatorConfig, Go1Emulator};
-use mfnp_sim::World;
+use mfnp_sim::{Episode, World};
 
+use crate::realtime_score::RealtimeScore;
 use crate::segment::GroundTruth;
 use crate::sim_camera::SimCamera;
 use crate::source::{FrameSource, Poll};
@@ -25,6 +31,14 @@ pub struct SimRealtime {
     step_ns: u64,
     /// When the first frame went out: steps count from there.
     start_ns: Option<u64>,
+    scored: Option<Scored>,
+}
+
+/// A scored episode (`sim.realtime_scored`): what it is, its tally, where the result goes.
+struct Scored {
+    episode: Episode,
+    score: RealtimeScore,
+    results: PathBuf,
 }
 
 impl SimRealtime {
@@ -39,8 +53,21 @@ impl SimRealtime {
             .map_err(|e| format!("sim.go1_emulator_addr: {e}"))?;
         let emulator = Go1Emulator::start(EmulatorConfig::new(bind), world.clone(), ep.start)
             .map_err(|e| format!("Go1 emulator on {bind}: {e}"))?;
-        tracing::info!(emulator = %emulator.local_addr(), episode = %ep.episode_id, target = %ep.object_category, "real-time simulation");
+        tracing::info!(emulator = %emulator.local_addr(), episode = %ep.episode_id, target = %ep.object_category, scored = cfg.sim.realtime_scored, "real-time simulation");
+        let scored = if cfg.sim.realtime_scored {
+            let dir = PathBuf::from(&cfg.sim.out_dir);
+            std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+            let start = emulator.agent().ok_or("the Go1 emulator stopped")?;
+            Some(Scored {
+                score: RealtimeScore::new(&world, ep, start),
+                episode: ep.clone(),
+                results: dir.join("results.jsonl"),
+            })
+        } else {
+            None
+        };
         Ok(Self {
+            scored,
             camera: SimCamera::new(cfg)?,
             target: ep.category_id,
             period_ns: (1e9 / cfg.sim.frame_rate_hz as f64) as u64,
@@ -62,11 +89,19 @@ impl FrameSource for SimRealtime {
         self.next_ns = now_ns.max(self.next_ns) + self.period_ns;
         let agent = self.emulator.agent().ok_or("the Go1 emulator stopped")?;
         let pose = agent.camera_pose();
-        self.seq += 1;
         let start = *self.start_ns.get_or_insert(now_ns);
+        let step = realtime_step(now_ns.saturating_sub(start), self.step_ns);
+        if let Some(s) = self.scored.as_mut() {
+            s.score
+                .observe(agent, step, self.emulator.stats().collisions);
+            if s.score.is_over() {
+                return self.finish().map(|()| Poll::EndOfStream);
+            }
+        }
+        self.seq += 1;
         let episode = EpisodeStep {
             episode_id: 1,
-            step: realtime_step(now_ns.saturating_sub(start), self.step_ns),
+            step,
             frame_seq: self.seq,
             target_category: self.target,
             _pad: [0; 7],
@@ -88,12 +123,40 @@ impl FrameSource for SimRealtime {
         Ok(Poll::Frame)
     }
 
+    fn on_command(&mut self, cmd: &NavCmd) {
+        if let Some(s) = self.scored.as_mut() {
+            if cmd.kind == CMD_STAND && cmd.flags & CMD_FLAG_AT_TARGET != 0 {
+                s.score.stop();
+            }
+        }
+    }
+
     fn ground_truth(&self) -> Option<GroundTruth<'_>> {
         Some(self.camera.truth())
     }
 
     fn name(&self) -> &'static str {
         "simulator (real time)"
+    }
+}
+
+impl SimRealtime {
+    /// Appends the scored episode's result; an error if it cannot be written (the run must not
+    /// end as if it had been scored).
+    fn finish(&mut self) -> Result<(), String> {
+        let Some(s) = self.scored.take() else {
+            return Ok(());
+        };
+        let r = s.score.result(&self.world, &s.episode);
+        let line = serde_json::to_string(&r).map_err(|e| e.to_string())?;
+        std::fs::OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(&s.results)
+            .and_then(|mut f| writeln!(f, "{line}"))
+            .map_err(|e| format!("{}: {e}", s.results.display()))?;
+        tracing::info!(episode = %r.episode_id, success = r.success, spl = r.spl, dtg = r.dtg, steps = r.steps, stopped = r.stopped, "real-time episode done");
+        Ok(())
     }
 }
 

@@ -26,7 +26,8 @@ pub trait FrameSource {
         false
     }
 
-    /// The planner's answer to the frame last produced (lockstep).
+    /// The planner's answer to the frame last produced (lockstep), or each command it sends
+    /// (real time).
     fn on_command(&mut self, _cmd: &NavCmd) {}
 
     /// Robot state the source knows itself (a lockstep simulator has no driver to report it).

@@ -14,8 +14,8 @@ use std::time::Duration;
 use mfnp_shared::config::{Config, RunMode};
 use mfnp_shared::msg::{
     LocalMap, NavCmd, NavGoal, RobotState, CH_EXPLORED, CH_OBSTACLE, CH_TAG_OBJECT_FRAMES,
-    CMD_DISCRETE, CMD_STAND, CMD_VELOCITY, GAIT_STAIRS, GAIT_TROT, GOAL_NONE, GOAL_STAIRS_ENTRY,
-    GOAL_STAIRS_TRAVERSE, GOAL_STOP, LINK_OK, MODE_WALK,
+    CMD_DISCRETE, CMD_FLAG_AT_TARGET, CMD_STAND, CMD_VELOCITY, GAIT_STAIRS, GAIT_TROT, GOAL_NONE,
+    GOAL_STAIRS_ENTRY, GOAL_STAIRS_TRAVERSE, GOAL_STOP, LINK_OK, MODE_WALK,
 };
 use mfnp_shared::runtime::{
     create_node, ms_to_ns, now_ns, Inlet, LatencyHistogram, Outlet, Profiler, Shutdown, Systemd,
@@ -432,7 +432,11 @@ fn realtime(
                         "velocity"
                     );
                 }
-                if !v.reached {
+                if v.reached && spec.stop_at_goal {
+                    // Standing at the target is this mode's STOP: say so, for a scored run.
+                    cmd.flags = CMD_FLAG_AT_TARGET;
+                    cmd.episode = m.header.episode;
+                } else if !v.reached {
                     cmd = NavCmd {
                         kind: CMD_VELOCITY,
                         gait: if stairs { GAIT_STAIRS } else { GAIT_TROT },

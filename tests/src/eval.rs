@@ -71,25 +71,61 @@ pub fn run_episode(
             t.push(s);
         }
     }
-    let dtg = goals.dtg(world, &s);
-    let success = stopped && dtg < SUCCESS_DISTANCE;
+    let tally = Tally {
+        start_dtg: l,
+        path_length: path,
+        steps,
+        stopped,
+        floor_changes,
+        collisions,
+    };
+    score(world, goals, ep, &s, &tally)
+}
+
+/// What an episode did, counted as it ran (by the lockstep loop above, or by the real-time
+/// simulator from the emulated dog's motion).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Tally {
+    /// Geodesic distance to the nearest view point at the start (l).
+    pub start_dtg: f32,
+    /// Summed 3-D displacement (p).
+    pub path_length: f32,
+    pub steps: usize,
+    /// The agent called STOP (in real time: the planner stood still at the target).
+    pub stopped: bool,
+    pub floor_changes: usize,
+    pub collisions: usize,
+}
+
+/// Scores an episode that ended with the agent at `end`, as Habitat does: success is a STOP
+/// within [`SUCCESS_DISTANCE`] of a view point.
+pub fn score(
+    world: &World,
+    goals: &GoalEnv,
+    ep: &Episode,
+    end: &AgentState,
+    t: &Tally,
+) -> EpisodeResult {
+    let dtg = goals.dtg(world, end);
+    let success = t.stopped && dtg < SUCCESS_DISTANCE;
+    let (l, p) = (t.start_dtg, t.path_length);
     EpisodeResult {
         episode_id: ep.episode_id.clone(),
         seed: ep.building_seed,
         category: ep.object_category.clone(),
         split: ep.split,
         start_floor: ep.start_floor,
-        final_floor: s.floor,
+        final_floor: end.floor,
         success,
-        spl: metrics::spl(success, l, path),
-        softspl: metrics::softspl(dtg, l, path),
+        spl: metrics::spl(success, l, p),
+        softspl: metrics::softspl(dtg, l, p),
         dtg,
         geodesic_distance: l,
-        steps,
-        stopped,
-        path_length: path,
-        floor_changes,
-        collisions,
+        steps: t.steps,
+        stopped: t.stopped,
+        path_length: p,
+        floor_changes: t.floor_changes,
+        collisions: t.collisions,
     }
 }
 

@@ -25,7 +25,7 @@ pub mod policy;
 pub mod viewpoints;
 
 pub use episode::{Episode, EpisodeSet, GoalEnv, Split};
-pub use eval::{run_episode, run_episodes, EvalReport, StepCtx};
+pub use eval::{run_episode, run_episodes, score, EvalReport, StepCtx, Tally};
 pub use metrics::{EpisodeResult, SplitSummary, Summary};
 pub mod maps;
 pub mod png;

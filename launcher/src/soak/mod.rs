@@ -70,7 +70,7 @@ fn parse(args: &[String]) -> Result<Options, String> {
     Ok(o)
 }
 
-fn free_udp_addr() -> Result<SocketAddr, String> {
+pub(crate) fn free_udp_addr() -> Result<SocketAddr, String> {
     UdpSocket::bind("127.0.0.1:0")
         .and_then(|s| s.local_addr())
         .map_err(|e| format!("no free UDP port: {e}"))

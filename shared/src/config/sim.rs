@@ -29,6 +29,10 @@ pub struct SimConfig {
     pub lockstep_resend_ms: u64,
     /// Seed of the single building used when no episode set is run (real-time soak).
     pub building_seed: u64,
+    /// Real-time mode: score the episode and end the run when the planner stands at the target
+    /// (its STOP) or the step budget is spent, appending the result to `out_dir`'s
+    /// `results.jsonl` (`mfnp eval --realtime`). Off: the episode has no end (soak, latency).
+    pub realtime_scored: bool,
 }
 
 impl Default for SimConfig {
@@ -44,6 +48,7 @@ impl Default for SimConfig {
             robot_proxy_addr: String::new(),
             lockstep_resend_ms: 2000,
             building_seed: 1,
+            realtime_scored: false,
         }
     }
 }

@@ -77,7 +77,7 @@ pub fn all_layouts() -> Vec<Layout> {
         }),
         layout!(NavCmd, "mfnp::NavCmd.v1", {
             seq: u64, stamp_ns: u64, valid_until_ns: u64, episode: EpisodeStep, kind: u8, action: u8,
-            gait: u8, _pad: u8, vx: f32, vy: f32, yaw_rate: f32, _pad2: [u32; 2],
+            gait: u8, flags: u8, vx: f32, vy: f32, yaw_rate: f32, _pad2: [u32; 2],
         }),
         layout!(PolicyEvent, "mfnp::PolicyEvent.v1", {
             seq: u64, stamp_ns: u64, episode: EpisodeStep, kind: u16, _pad: u16, floor: i32,

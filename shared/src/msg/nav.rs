@@ -50,6 +50,10 @@ pub const CMD_STAND: u8 = 0;
 pub const CMD_VELOCITY: u8 = 1;
 pub const CMD_DISCRETE: u8 = 2;
 
+/// With `CMD_STAND`: the planner stands because it has reached an object goal, the real-time
+/// counterpart of a lockstep STOP (the simulator ends a scored real-time episode on it).
+pub const CMD_FLAG_AT_TARGET: u8 = 1;
+
 /// Habitat discrete actions (ids as in Habitat's v1 action space).
 pub const ACT_STOP: u8 = 0;
 pub const ACT_FORWARD: u8 = 1;
@@ -73,7 +77,8 @@ pub struct NavCmd {
     pub kind: u8,
     pub action: u8,
     pub gait: u8,
-    pub _pad: u8,
+    /// `CMD_FLAG_*` bits; the driver ignores them.
+    pub flags: u8,
     /// Body frame: forward, left (m/s), yaw rate (rad/s, counter-clockwise).
     pub vx: f32,
     pub vy: f32,
