@@ -46,19 +46,25 @@ fn results(out: &Path) -> Vec<EpisodeResult> {
         .collect()
 }
 
+/// Runs `set` (one episode) in real time under graph `g`; its one result and the run's log.
+fn run_one(g: &TestGraph, set: &str) -> (EpisodeResult, String) {
+    let out = g.dir.join("eval");
+    let log = g.dir.join("eval.log");
+    let (ok, _) = eval(set, &g.config_path, &out, &log);
+    let text = std::fs::read_to_string(&log).unwrap_or_default();
+    assert!(ok, "mfnp eval --realtime failed; log:\n{text}");
+    let mut rows = results(&out);
+    assert_eq!(rows.len(), 1, "one episode, one result; log:\n{text}");
+    (rows.remove(0), text)
+}
+
 /// Decision steps of 10 ms make the 500-step budget 5 s of wall time, too short to reach the
 /// target 8.7 m away: the run's end and bookkeeping, not the navigation.
 #[test]
 fn a_realtime_episode_ends_at_its_budget_and_is_scored_once() {
     let g = TestGraph::new("rteval", |c| c.task.realtime_step_ms = 10);
+    let (r, text) = run_one(&g, "val-mini:3");
     let out = g.dir.join("eval");
-    let log = g.dir.join("eval.log");
-    let (ok, _) = eval("val-mini:3", &g.config_path, &out, &log);
-    let text = std::fs::read_to_string(&log).unwrap_or_default();
-    assert!(ok, "mfnp eval --realtime failed; log:\n{text}");
-    let rows = results(&out);
-    assert_eq!(rows.len(), 1, "one episode, one result; log:\n{text}");
-    let r = &rows[0];
     assert_eq!(r.episode_id, "val-mini-v1/00003");
     assert_eq!(r.steps, 500, "ended by the budget: {r:?}");
     assert!(!r.stopped && !r.success, "{r:?}");
@@ -88,14 +94,7 @@ fn a_realtime_episode_ends_at_its_budget_and_is_scored_once() {
 #[test]
 fn the_realtime_graph_stands_at_a_chair_a_metre_away_and_scores_it() {
     let g = TestGraph::new("rtstop", |_| {});
-    let out = g.dir.join("eval");
-    let log = g.dir.join("eval.log");
-    let (ok, _) = eval("val:149", &g.config_path, &out, &log);
-    let text = std::fs::read_to_string(&log).unwrap_or_default();
-    assert!(ok, "mfnp eval --realtime failed; log:\n{text}");
-    let rows = results(&out);
-    assert_eq!(rows.len(), 1, "log:\n{text}");
-    let r = &rows[0];
+    let (r, text) = run_one(&g, "val:149");
     assert!(r.stopped, "no stand at the target: {r:?}; log:\n{text}");
     assert!(r.success && r.spl > 0.0, "{r:?}");
     assert!(r.steps < 500, "{r:?}");
