@@ -432,7 +432,7 @@ fn realtime(
                         "velocity"
                     );
                 }
-                if v.reached && spec.stop_at_goal {
+                if v.reached && spec.stop_at_goal && nav.goal_is_stoppable() {
                     // Standing at the target is this mode's STOP: say so, for a scored run.
                     cmd.flags = CMD_FLAG_AT_TARGET;
                     cmd.episode = m.header.episode;

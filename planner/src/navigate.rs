@@ -196,6 +196,14 @@ impl Navigator {
         self.stuck.new_goal();
     }
 
+    /// Whether arriving at the current goal is a STOP: not when the goal is cut off and the
+    /// stand-in cell heading there is farther from it than `approach_stop_cells` (no object's
+    /// success zone reaches that far). Both modes ask this.
+    pub fn goal_is_stoppable(&self) -> bool {
+        let near = self.params.discrete.approach_stop_cells;
+        self.approaching.is_none_or(|off| off <= near)
+    }
+
     /// Real-time stuck detections so far.
     pub fn stuck_detections(&self) -> u32 {
         self.stuck.detections
@@ -482,8 +490,7 @@ impl Navigator {
 
     fn decide_discrete(&mut self, map: &MapView, goal: &GoalSpec, pose: Pose2) -> Decision {
         if self.prepare(map, goal, pose) {
-            let near = |off: f32| off <= self.params.discrete.approach_stop_cells;
-            let stop = goal.stop_at_goal && self.approaching.is_none_or(near);
+            let stop = goal.stop_at_goal && self.goal_is_stoppable();
             let footprint = (self.params.footprint_radius > 0).then_some(Footprint {
                 obstacle: map.obstacle,
                 threshold: self.params.traversible.obstacle_threshold,

@@ -3,7 +3,7 @@
 
 mod common;
 
-use mfnp_planner::local_policy::Action;
+use mfnp_planner::local_policy::{Action, VelocityLimits};
 use mfnp_planner::navigate::{MapView, NavParams, Navigator};
 
 const N: usize = 100;
@@ -203,6 +203,50 @@ fn an_unreachable_goal_beside_a_free_cell_is_stopped_at_there() {
 #[test]
 fn an_unreachable_goal_a_metre_from_the_nearest_free_cell_is_stopped_at_there() {
     stopped_at_the_west_wall_by_default_only(18, 3.1, 16.0);
+}
+
+/// The real-time pursuit into the box of [`closed_box`] (`half` cells), the dog's motion
+/// integrated from the commands at 50 Hz: whether standing where it arrives is a STOP.
+fn velocity_stand_in_is_stoppable(half: usize) -> bool {
+    const MS: u64 = 1_000_000;
+    let obstacle = closed_box(half);
+    let map = common::open_map(&obstacle, N, N);
+    let mut goal = common::goal_at(80.5 * 0.05, 50.5 * 0.05, 0.3);
+    goal.stop_at_goal = true;
+    goal.approach_if_cut_off = true;
+    let mut nav = Navigator::new(NavParams::default());
+    let (mut x, mut y, mut yaw) = (20.5 * 0.05, 50.5 * 0.05, 0.0f32);
+    let dt = 0.02;
+    for tick in 0..3000u64 {
+        let v = nav.plan_velocity(
+            tick * 20 * MS,
+            true,
+            1,
+            &map,
+            &goal,
+            x,
+            y,
+            yaw,
+            &VelocityLimits::TROT,
+        );
+        if v.reached {
+            return nav.goal_is_stoppable();
+        }
+        let (s, c) = yaw.sin_cos();
+        x += (v.vx * c - v.vy * s) * dt;
+        y += (v.vx * s + v.vy * c) * dt;
+        yaw += v.yaw_rate * dt;
+    }
+    panic!("the pursuit never arrived; at ({x}, {y})");
+}
+
+/// The real-time counterpart of the two box tests above: arriving at the cell nearest a goal
+/// 1.2 m inside a wall is no STOP (the planner would flag an unreachable object as found), at the
+/// cell beside a 1 m box it is.
+#[test]
+fn the_pursuit_stops_at_a_stand_in_only_within_the_approach_stop_distance() {
+    assert!(!velocity_stand_in_is_stoppable(24));
+    assert!(velocity_stand_in_is_stoppable(10));
 }
 
 /// Drives the discrete agent from column 70.5, row `row` (inside the stair band, columns
