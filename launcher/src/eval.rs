@@ -17,7 +17,7 @@ use mfnp_shared::config::{Config, RunMode};
 use mfnp_shared::runtime::{init_tracing, Shutdown};
 use mfnp_sim::{episode, metrics, policy, run_episodes, EpisodeResult};
 
-use crate::eval_realtime::{realtime_dir, run_realtime};
+use crate::eval_realtime::run_realtime;
 use crate::supervisor::run_graph;
 
 pub const POLICIES: [&str; 8] = [
@@ -182,9 +182,7 @@ pub fn eval_command(args: &[String]) -> Result<(), String> {
     let cfg = policy_config(&base, &a.policy);
     let shutdown = Shutdown::install();
     if a.realtime {
-        let dir = realtime_dir(&a.out);
-        std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-        let results = run_realtime(&cfg, &set.episodes, &a.set, &dir, shutdown)?;
+        let results = run_realtime(&cfg, &set.episodes, &a.set, &a.out, shutdown)?;
         let s = write_outputs(&a.out, &results)?;
         print_summary(&a.policy, &a.set, &s, t0.elapsed().as_secs_f64());
         return finished(shutdown, results.len(), set.episodes.len());

@@ -6,7 +6,7 @@
 //! the target (its STOP) or after the lockstep budget of decision steps
 //! (`task.realtime_step_ms` each): up to 200 s of wall time at the defaults.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::time::Instant;
 
 use mfnp_shared::config::{Config, FrameSourceKind, RunMode};
@@ -17,15 +17,17 @@ use crate::eval::read_results;
 use crate::soak::free_udp_addr;
 use crate::supervisor::run_graph;
 
-/// Runs the episodes of `episodes` not yet in `dir/results.jsonl`, appending to it; returns
-/// every result there. An error names the first episode whose graph failed.
+/// Runs the episodes of `episodes` not yet in `out/realtime/results.jsonl`, appending to it;
+/// returns every result there. An error names the first episode whose graph failed.
 pub fn run_realtime(
     cfg: &Config,
     episodes: &[Episode],
     set: &str,
-    dir: &Path,
+    out: &Path,
     shutdown: Shutdown,
 ) -> Result<Vec<EpisodeResult>, String> {
+    let dir = out.join("realtime");
+    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let results = dir.join("results.jsonl");
     let t0 = Instant::now();
     for (index, ep) in episodes.iter().enumerate() {
@@ -44,7 +46,7 @@ pub fn run_realtime(
             ep.object_category,
             t0.elapsed().as_secs_f64()
         );
-        let c = episode_config(cfg, set, index, dir)?;
+        let c = episode_config(cfg, set, index, &dir)?;
         let status = run_graph(&c, shutdown)?;
         if status.source_failed {
             return Err(format!("{}: the simulator source failed", ep.episode_id));
@@ -83,9 +85,4 @@ fn episode_config(base: &Config, set: &str, index: usize, dir: &Path) -> Result<
     c.driver.local_port = 0;
     c.mapper.persist_dir.clear();
     Ok(c)
-}
-
-/// Where the real-time results go inside an evaluation's output directory.
-pub fn realtime_dir(out: &Path) -> PathBuf {
-    out.join("realtime")
 }

@@ -43,42 +43,35 @@ pub fn run_episode(
     if let Some(t) = traj.as_deref_mut() {
         t.push(s);
     }
-    let l = goals.dtg(world, &s);
-    let (mut path, mut collisions, mut floor_changes, mut steps) = (0.0f32, 0, 0, 0);
-    let mut stopped = false;
+    let mut tally = Tally {
+        start_dtg: goals.dtg(world, &s),
+        ..Tally::default()
+    };
     let mut last_collided = false;
-    while steps < MAX_STEPS {
+    while tally.steps < MAX_STEPS {
         let ctx = StepCtx {
             world,
             episode: ep,
             goals,
             agent: &s,
-            step: steps,
+            step: tally.steps,
             last_collided,
         };
         let a = policy(&ctx);
-        steps += 1;
+        tally.steps += 1;
         if a == Action::Stop {
-            stopped = true;
+            tally.stopped = true;
             break;
         }
         let r = nav.step(&mut s, a);
-        path += r.displacement;
-        collisions += r.collided as usize;
-        floor_changes += r.floor_changed as usize;
+        tally.path_length += r.displacement;
+        tally.collisions += r.collided as usize;
+        tally.floor_changes += r.floor_changed as usize;
         last_collided = r.collided;
         if let Some(t) = traj.as_deref_mut() {
             t.push(s);
         }
     }
-    let tally = Tally {
-        start_dtg: l,
-        path_length: path,
-        steps,
-        stopped,
-        floor_changes,
-        collisions,
-    };
     score(world, goals, ep, &s, &tally)
 }
 
