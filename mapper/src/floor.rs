@@ -11,6 +11,10 @@ pub struct FloorMap {
     pub(crate) height_m: f32,
     /// Created mid-transition: its height is re-anchored once the agent settles.
     pub(crate) provisional: bool,
+    /// Created by a climb (above the floor left), not a descent.
+    pub(crate) climbed_to: bool,
+    /// The height its obstacle evidence was marked against (a provisional floor's moves).
+    pub(crate) obstacles_at_m: f32,
     pub(crate) n: usize,
     pub(crate) channels: usize,
     pub(crate) data: Vec<u8>,
@@ -33,6 +37,8 @@ impl FloorMap {
             id,
             height_m,
             provisional: false,
+            climbed_to: false,
+            obstacles_at_m: height_m,
             n,
             channels,
             // zeroed allocation: pages are only touched when written
@@ -117,12 +123,19 @@ pub(crate) struct FloorTracker {
     match_m: f32,
     confirm: u32,
     away: u32,
-    /// Recent ground heights, to detect that the agent has settled.
+    /// Ground heights sampled every [`SETTLE_SAMPLE_M`] of travel, to detect that the agent
+    /// has settled; and where the last one was taken.
     recent: Vec<f32>,
+    last_sample_xy: Option<(f32, f32)>,
 }
 
-/// Ground heights within this band over `confirm` updates mean the agent stands on a level.
+/// Ground heights within this band over `confirm` samples mean the agent stands on a level.
 const SETTLED_SPREAD_M: f32 = 0.1;
+/// Horizontal travel between settle samples. By distance, not by update: at 10 Hz a dog walking
+/// down a flight moves its ground 1-2 cm a frame, so `confirm` frames in a row sat within the
+/// spread mid-flight and the new floor was fixed at the height of a step. Standing still tells
+/// nothing of the surface. Below the lockstep forward step (0.25 m), which samples every step.
+const SETTLE_SAMPLE_M: f32 = 0.2;
 
 impl FloorTracker {
     pub fn new(change_m: f32, match_m: f32, confirm: u32) -> Self {
@@ -133,16 +146,30 @@ impl FloorTracker {
             confirm,
             away: 0,
             recent: Vec::with_capacity(confirm as usize),
+            last_sample_xy: None,
         }
     }
 
-    /// Observes one ground height against the floor heights and the current floor. A provisional
-    /// floor follows the agent's ground, so it is only left for a floor that matches.
-    pub fn observe(&mut self, ground: f32, floors: &[FloorMap], current: usize) -> FloorDecision {
-        if self.recent.len() == self.confirm as usize {
-            self.recent.remove(0);
+    /// Observes one ground height at the agent's position `xy` against the floor heights and
+    /// the current floor. A provisional floor follows the agent's ground, so it is only left for
+    /// a floor that matches.
+    pub fn observe(
+        &mut self,
+        ground: f32,
+        xy: (f32, f32),
+        floors: &[FloorMap],
+        current: usize,
+    ) -> FloorDecision {
+        let moved = self
+            .last_sample_xy
+            .is_none_or(|(x, y)| (xy.0 - x).hypot(xy.1 - y) >= SETTLE_SAMPLE_M);
+        if moved {
+            if self.recent.len() == self.confirm as usize {
+                self.recent.remove(0);
+            }
+            self.recent.push(ground);
+            self.last_sample_xy = Some(xy);
         }
-        self.recent.push(ground);
         let best = floors
             .iter()
             .filter(|f| f.id != current)
@@ -188,6 +215,7 @@ impl FloorTracker {
     pub fn reset(&mut self) {
         self.away = 0;
         self.recent.clear();
+        self.last_sample_xy = None;
     }
 }
 
@@ -207,18 +235,40 @@ mod tests {
     fn switches_only_after_confirmation_and_matches_known_floors() {
         let fl = floors(&[0.0, 3.0]);
         let mut t = FloorTracker::new(1.5, 1.0, 3);
-        assert_eq!(t.observe(1.4, &fl, 0), FloorDecision::Stay);
-        assert_eq!(t.observe(1.6, &fl, 0), FloorDecision::Stay);
+        assert_eq!(t.observe(1.4, (0.0, 0.0), &fl, 0), FloorDecision::Stay);
+        assert_eq!(t.observe(1.6, (0.0, 0.0), &fl, 0), FloorDecision::Stay);
         assert_eq!(
-            t.observe(1.2, &fl, 0),
+            t.observe(1.2, (0.0, 0.0), &fl, 0),
             FloorDecision::Stay,
             "back within the band resets"
         );
-        assert_eq!(t.observe(2.5, &fl, 0), FloorDecision::Stay);
-        assert_eq!(t.observe(2.8, &fl, 0), FloorDecision::Stay);
-        assert_eq!(t.observe(2.9, &fl, 0), FloorDecision::Switch(1));
+        assert_eq!(t.observe(2.5, (0.0, 0.0), &fl, 0), FloorDecision::Stay);
+        assert_eq!(t.observe(2.8, (0.0, 0.0), &fl, 0), FloorDecision::Stay);
+        assert_eq!(t.observe(2.9, (0.0, 0.0), &fl, 0), FloorDecision::Switch(1));
         let mut t = FloorTracker::new(1.5, 1.0, 2);
-        t.observe(-1.7, &fl, 0);
-        assert_eq!(t.observe(-1.8, &fl, 0), FloorDecision::New);
+        t.observe(-1.7, (0.0, 0.0), &fl, 0);
+        assert_eq!(t.observe(-1.8, (0.0, 0.0), &fl, 0), FloorDecision::New);
+    }
+
+    #[test]
+    fn settles_on_ground_that_stays_level_over_travel_not_over_updates() {
+        let fl = floors(&[0.0]);
+        let mut t = FloorTracker::new(1.5, 1.0, 3);
+        // A 10 Hz walk down a flight: 2.5 cm forward and 1.5 cm down a frame.
+        for i in 0..40 {
+            t.observe(-0.015 * i as f32, (0.025 * i as f32, 0.0), &fl, 0);
+            assert_eq!(t.settled(), None, "frame {i}: still on the flight");
+        }
+        // Standing still on a step says nothing of the surface.
+        let mut t = FloorTracker::new(1.5, 1.0, 3);
+        for _ in 0..10 {
+            t.observe(-0.3, (1.0, 0.0), &fl, 0);
+        }
+        assert_eq!(t.settled(), None);
+        // Level ground over 0.5 m of travel.
+        for i in 1..=2 {
+            t.observe(-0.3, (1.0 + 0.25 * i as f32, 0.0), &fl, 0);
+        }
+        assert!(t.settled().is_some_and(|h| (h + 0.3).abs() < 1e-6));
     }
 }

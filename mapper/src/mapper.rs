@@ -99,7 +99,8 @@ pub struct Mapper {
     /// World z of the highest stair point seen near the camera since the ground last went
     /// down (the last steps of a climb are below the camera's view).
     near_stair_top_z: Option<f32>,
-    last_ground: f32,
+    /// The highest ground since `near_stair_top_z` was last reset.
+    top_ground: f32,
 }
 
 impl Mapper {
@@ -139,7 +140,7 @@ impl Mapper {
             agent_rc: (0.0, 0.0),
             rejected_poses: 0,
             near_stair_top_z: None,
-            last_ground: f32::NEG_INFINITY,
+            top_ground: f32::NEG_INFINITY,
             params,
         })
     }
@@ -271,13 +272,18 @@ impl Mapper {
             let half = (n / 2) as f32 * res;
             (pose.x - half, pose.y - half)
         });
-        let floor_changed = self.track_floor(ground);
+        let floor_changed = self.track_floor(ground, (pose.x, pose.y));
         // Going down, the steps seen before are above the agent: they say nothing of what is
-        // ahead.
-        if ground < self.last_ground - PROVISIONAL_REANCHOR_M {
+        // ahead. Measured from the highest ground since the last reset, not from the previous
+        // update: at 10 Hz a descent moves the ground 1-2 cm a frame, the top seen beside the
+        // flight's head was kept all the way down, and the band lifted by it put the slab of
+        // the floor above, seen over the room below, on the new floor's map as a wall.
+        if ground < self.top_ground - PROVISIONAL_REANCHOR_M {
             self.near_stair_top_z = None;
+            self.top_ground = ground;
+        } else {
+            self.top_ground = self.top_ground.max(ground);
         }
-        self.last_ground = ground;
         if self.projector.as_ref().is_none_or(|pr| pr.intrinsics != *k) {
             self.projector = Some(Projector::new(*k));
         }
@@ -302,9 +308,13 @@ impl Mapper {
         // floor above the agent's feet and would read as a wall across the top of the flight,
         // where the agent then stops. The landing lies at most a riser above the flight's
         // highest step, so the obstacle band starts that much higher while the floor is
-        // provisional. Going down the steps near the camera are below it: no lift.
+        // provisional. Going down there is no landing ahead, and stairs seen above the agent
+        // are a flight beside or behind it: no lift (with one, the slab of the floor left,
+        // seen over the room below, was mapped onto the new floor as a wall).
         let lift = match self.near_stair_top_z {
-            Some(top) if floor.provisional => (top - ground).clamp(0.0, MAX_OBSTACLE_LIFT_M),
+            Some(top) if floor.provisional && floor.climbed_to => {
+                (top - ground).clamp(0.0, MAX_OBSTACLE_LIFT_M)
+            }
             _ => 0.0,
         };
         tracing::trace!(ground, provisional = floor.provisional, top = ?self.near_stair_top_z, lift, floor = floor.id, "obstacle lift");
@@ -398,7 +408,7 @@ impl Mapper {
     }
 
     /// Runs the floor hysteresis; returns true if the current floor changed.
-    fn track_floor(&mut self, ground: f32) -> bool {
+    fn track_floor(&mut self, ground: f32, xy: (f32, f32)) -> bool {
         let p = &self.params;
         if self.floors.is_empty() {
             self.floors.push(FloorMap::new(
@@ -411,7 +421,7 @@ impl Mapper {
             self.current = 0;
             return true;
         }
-        let target = match self.tracker.observe(ground, &self.floors, self.current) {
+        let target = match self.tracker.observe(ground, xy, &self.floors, self.current) {
             FloorDecision::Stay => None,
             FloorDecision::Switch(id) => Some(id),
             FloorDecision::New => {
@@ -424,6 +434,7 @@ impl Mapper {
                     p.window_cells,
                 );
                 f.provisional = true;
+                f.climbed_to = ground > self.floors[self.current].height_m;
                 // start the new floor's window where the agent is
                 f.window_rc = window::recentre(
                     (0, 0),
@@ -459,12 +470,16 @@ impl Mapper {
             // Obstacles are heights above the floor: those marked against another reference
             // height (the agent was still climbing) would turn the new floor's own surface into
             // a wall. A provisional floor is re-anchored, so its obstacle evidence starts over.
-            // Stair heights are relative to the floor too.
-            if (ground - f.height_m).abs() > PROVISIONAL_REANCHOR_M {
+            // Stair heights are relative to the floor too. Measured from the height the evidence
+            // was marked at, not the previous update's: at 10 Hz a descent moves the ground 1-2
+            // cm a frame, and the ceiling of the room below, marked while the band reached it
+            // just after the switch, stayed on the new floor's map as a wall.
+            if (ground - f.obstacles_at_m).abs() > PROVISIONAL_REANCHOR_M {
                 let n2 = f.n * f.n;
                 f.data[channels::OBSTACLE * n2..(channels::OBSTACLE + 1) * n2].fill(0);
                 let last = f.channels - 1;
                 f.data[last * n2..].fill(0);
+                f.obstacles_at_m = ground;
             }
             f.height_m = ground;
             if off_stairs {

@@ -80,6 +80,7 @@ pub fn goal_spec(g: &NavGoal) -> Option<GoalSpec> {
         // A flight's entrance cut off by the map (tuning episode 00038: placed where the flight's
         // level end is walled in) was turned at on the spot until the walk to it timed out.
         approach_if_cut_off: g.stop_at_goal != 0 || g.kind == GOAL_STAIRS_ENTRY,
+        pass_through: g.kind == GOAL_STAIRS_TRAVERSE,
         block: (g.block_radius_m > 0.0).then_some((g.block_x, g.block_y, g.block_radius_m)),
     })
 }

@@ -65,6 +65,10 @@ pub struct GoalSpec {
     /// object, a flight's entrance). Off for the walk along a flight: its far end is often cut
     /// off in the map of the floor being left, and walking on regardless is what gets it there.
     pub approach_if_cut_off: bool,
+    /// A waypoint walked through, moved on before it is reached (the decider's point ahead
+    /// along a flight): no slow-down near it. The real-time pursuit slowed for each one in
+    /// turn and walked down a flight at half the stair gait's speed.
+    pub pass_through: bool,
     /// A disc to treat as obstacle (the stair entrance behind the agent).
     pub block: Option<(f32, f32, f32)>,
 }
@@ -407,7 +411,15 @@ impl Navigator {
             }
             self.field_key = Some(key);
         }
-        let wanted = velocity_command(&self.fmm, &self.trav, pose, limits, &self.params.pursuit);
+        let pursuit = PursuitParams {
+            slow_radius_m: if goal.pass_through {
+                0.0
+            } else {
+                self.params.pursuit.slow_radius_m
+            },
+            ..self.params.pursuit
+        };
+        let wanted = velocity_command(&self.fmm, &self.trav, pose, limits, &pursuit);
         let sp = self.params.stuck;
         let trav = &self.trav;
         let rear_clear = || {

@@ -289,3 +289,28 @@ fn navigator_marks_ahead_and_replans_when_pinned() {
     let (r, c) = ((y / 0.05) as usize, (x / 0.05) as usize + 5);
     assert_eq!(nav.traversible()[r * cols + c], 0);
 }
+
+/// The decider's point ahead along a flight is moved on before it is reached: the pursuit does
+/// not slow for it (it did, for each one in turn, and walked down flights at half speed).
+#[test]
+fn a_pass_through_goal_is_walked_at_full_speed_and_a_goal_is_slowed_for() {
+    let (rows, cols) = (80, 80);
+    let obstacle = vec![0u8; rows * cols];
+    let map = common::open_map(&obstacle, rows, cols);
+    let lim = VelocityLimits::STAIRS;
+    let speed = |pass_through: bool| {
+        let goal = mfnp_planner::navigate::GoalSpec {
+            pass_through,
+            ..common::goal_at(2.8, 2.0, 0.2)
+        };
+        let mut nav = Navigator::new(NavParams::default());
+        nav.plan_velocity(0, true, 1, &map, &goal, 2.0, 2.0, 0.0, &lim)
+            .vx
+    };
+    let (through, to) = (speed(true), speed(false));
+    assert!(
+        (through - lim.vx_max).abs() < 1e-3,
+        "{through} m/s past a waypoint"
+    );
+    assert!(to < 0.9 * lim.vx_max, "{to} m/s 0.8 m before a goal");
+}

@@ -72,6 +72,7 @@ pub fn goal_at(x: f32, y: f32, radius_m: f32) -> mfnp_planner::navigate::GoalSpe
         radius_m,
         stop_at_goal: false,
         approach_if_cut_off: false,
+        pass_through: false,
         block: None,
     }
 }
