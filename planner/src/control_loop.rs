@@ -5,6 +5,8 @@
 //! starts a tick at once (the wait for the next tick listens on map/semantic), so a map is
 //! answered within its planning time rather than up to a period later; the next fixed-rate tick
 //! then follows one period after that, so commands never go out less often than `rate_hz`.
+//! Before a re-plan it sends its last motion command again, re-stamped (`keepalive`): a re-plan
+//! longer than a period no longer leaves the driver without a valid command.
 //! Lockstep: one discrete action per camera frame,
 //! computed once the map and the decider's goal for that frame are in (evaluation only; the
 //! real-time loop never waits for the decider).
@@ -23,6 +25,7 @@ use mfnp_shared::runtime::{
 };
 use mfnp_shared::services;
 
+use crate::keepalive;
 use crate::local_policy::{Action, VelocityLimits};
 use crate::navigate::{GoalSpec, MapView, NavParams, Navigator};
 
@@ -300,6 +303,8 @@ fn realtime(
     // Ticks that stood still for want of [a fresh map, a goal, the robot link].
     let mut why_stand = [0u64; 3];
     let mut looked_around = 0u64;
+    // The last command published, and how often it was sent again to cover a re-plan.
+    let (mut last_cmd, mut renewed): (Option<NavCmd>, u64) = (None, 0);
     let mut prof = Profiler::new("planner", &cfg.profile);
     let sp_tick = prof.span(
         "tick",
@@ -407,10 +412,23 @@ fn realtime(
                     nav.new_goal();
                 }
                 let walking = state.is_some_and(|s| s.mode == MODE_WALK);
+                let key = m.header.seq ^ (u64::from(g.epoch) << 40) ^ (u64::from(g.kind) << 56);
+                if nav.will_replan(key) {
+                    let now = now_ns();
+                    if let Some(c) = keepalive::renewed(last_cmd.as_ref(), seq + 1, now, valid_ns) {
+                        seq += 1;
+                        cmds.publish(c);
+                        renewed += 1;
+                        if last_sent != 0 {
+                            prof.record(sp_gap, now - last_sent);
+                        }
+                        last_sent = now;
+                    }
+                }
                 let v = nav.plan_velocity(
                     t0,
                     walking,
-                    m.header.seq ^ (u64::from(g.epoch) << 40) ^ (u64::from(g.kind) << 56),
+                    key,
                     &view(m, g.kind),
                     &spec,
                     m.header.agent_x,
@@ -467,6 +485,7 @@ fn realtime(
         cmd.stamp_ns = stamp;
         cmd.valid_until_ns = stamp + valid_ns;
         cmds.publish(cmd);
+        last_cmd = Some(cmd);
         let sent = now_ns();
         let took = sent - t0;
         hist.record(took);
@@ -503,7 +522,7 @@ fn realtime(
             tracing::info!(ticks = seq, deadline_misses = misses, latency = ?hist.summary(), "planner");
         }
     }
-    tracing::info!(ticks = seq, deadline_misses = misses, map_wakeups, stand_no_map = why_stand[0], stand_no_goal = why_stand[1], stand_no_link = why_stand[2], looked_around, stuck = nav.stuck_detections(), latency = ?hist.summary(), profile = %prof.log_line(), "planner stopping");
+    tracing::info!(ticks = seq, deadline_misses = misses, map_wakeups, stand_no_map = why_stand[0], stand_no_goal = why_stand[1], stand_no_link = why_stand[2], looked_around, renewed, stuck = nav.stuck_detections(), latency = ?hist.summary(), profile = %prof.log_line(), "planner stopping");
     Ok(())
 }
 

@@ -17,6 +17,7 @@ pub mod frontier;
 pub mod goal_cells;
 pub mod grid;
 pub mod inflate;
+pub mod keepalive;
 pub mod local_policy;
 pub mod navigate;
 pub mod pocket;

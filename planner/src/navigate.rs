@@ -200,6 +200,12 @@ impl Navigator {
         self.stuck.new_goal();
     }
 
+    /// Whether [`Self::plan_velocity`] with this key re-plans (a new map or goal), so that the
+    /// control loop can cover the re-plan's time (`keepalive`).
+    pub fn will_replan(&self, key: u64) -> bool {
+        self.field_key != Some(key)
+    }
+
     /// Whether arriving at the current goal is a STOP: not when the goal is cut off and the
     /// stand-in cell heading there is farther from it than `approach_stop_cells` (no object's
     /// success zone reaches that far). Both modes ask this.
