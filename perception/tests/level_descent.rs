@@ -22,6 +22,7 @@ struct Walk {
     renderer: Renderer,
     frame: FrameBuf,
     confidence: Vec<u8>,
+    intrinsics: mfnp_shared::camera::Intrinsics,
     agent: AgentState,
     frames: u32,
 }
@@ -42,6 +43,7 @@ impl Walk {
             renderer: Renderer::new(k).unwrap(),
             frame: FrameBuf::new(&k),
             confidence: vec![255; k.pixels()],
+            intrinsics: k,
             world,
             agent,
             frames: 0,
@@ -57,7 +59,6 @@ impl Walk {
         self.frames += 1;
         assert!(self.frames < 2000, "stuck at {:?}", self.agent);
         let pose = self.agent.camera_pose();
-        let k = Config::default().camera.intrinsics();
         self.renderer
             .render(&self.world.scene, &pose, &mut self.frame.as_mut())
             .unwrap();
@@ -65,7 +66,7 @@ impl Walk {
             depth_m: &self.frame.depth,
             category: &self.frame.category,
             confidence: &self.confidence,
-            intrinsics: k,
+            intrinsics: self.intrinsics,
         };
         self.mapper.update(&f, &pose).unwrap();
         self.world
