@@ -5,8 +5,10 @@
 //! starts a tick at once (the wait for the next tick listens on map/semantic), so a map is
 //! answered within its planning time rather than up to a period later; the next fixed-rate tick
 //! then follows one period after that, so commands never go out less often than `rate_hz`.
-//! Before a re-plan it sends its last motion command again, re-stamped (`keepalive`): a re-plan
-//! longer than a period no longer leaves the driver without a valid command.
+//! Re-plans run on their own thread (`background`, `planner.replan_in_thread`): the tick waits a
+//! few ms for one and otherwise pursues the field in hand. Planning inside the tick instead, it
+//! sends its last motion command again, re-stamped, before a re-plan (`keepalive`), so a
+//! re-plan longer than a period does not leave the driver without a valid command.
 //! Lockstep: one discrete action per camera frame,
 //! computed once the map and the decider's goal for that frame are in (evaluation only; the
 //! real-time loop never waits for the decider).
@@ -25,9 +27,11 @@ use mfnp_shared::runtime::{
 };
 use mfnp_shared::services;
 
+use crate::background::{BackgroundPlanner, FieldFor};
 use crate::keepalive;
-use crate::local_policy::{Action, VelocityLimits};
+use crate::local_policy::{Action, VelocityCommand, VelocityLimits};
 use crate::navigate::{GoalSpec, MapView, NavParams, Navigator};
+use crate::replan_thread::JobTag;
 
 pub fn nav_params(cfg: &Config) -> NavParams {
     let mut p = NavParams::default();
@@ -305,6 +309,19 @@ fn realtime(
     let mut looked_around = 0u64;
     // The last command published, and how often it was sent again to cover a re-plan.
     let (mut last_cmd, mut renewed): (Option<NavCmd>, u64) = (None, 0);
+    // Re-plans off the tick (`background`); None plans inside it.
+    let mut background = cfg
+        .planner
+        .replan_in_thread
+        .then(|| {
+            let wait = Duration::from_secs_f32(cfg.planner.replan_wait_ms / 1000.0);
+            BackgroundPlanner::spawn(nav.params, wait)
+                .map_err(|e| tracing::warn!(error = %e, "no re-plan thread: re-planning inside the tick"))
+                .ok()
+        })
+        .flatten();
+    // Ticks that stood still because the first field for a new goal was still being built.
+    let mut held = 0u64;
     let mut prof = Profiler::new("planner", &cfg.profile);
     let sp_tick = prof.span(
         "tick",
@@ -395,6 +412,14 @@ fn realtime(
             gait: GAIT_TROT,
             ..NavCmd::default()
         };
+        // The map this tick's command comes from: the newest, or the one the field in hand
+        // was built from when a re-plan is still running.
+        let mut cmd_map = fresh_map.map(|m| JobTag {
+            map_seq: m.header.seq,
+            frame_stamp_ns: m.header.frame_stamp_ns,
+            frame_received_ns: m.header.frame_received_ns,
+            ..JobTag::default()
+        });
         if fresh_map.is_none() {
             why_stand[0] += 1;
         } else if goal.is_none_or(|g| goal_spec(&g).is_none() && g.kind != GOAL_NONE) {
@@ -413,29 +438,66 @@ fn realtime(
                 }
                 let walking = state.is_some_and(|s| s.mode == MODE_WALK);
                 let key = m.header.seq ^ (u64::from(g.epoch) << 40) ^ (u64::from(g.kind) << 56);
-                if nav.will_replan(key) {
-                    let now = now_ns();
-                    if let Some(c) = keepalive::renewed(last_cmd.as_ref(), seq + 1, now, valid_ns) {
-                        seq += 1;
-                        cmds.publish(c);
-                        renewed += 1;
-                        if last_sent != 0 {
-                            prof.record(sp_gap, now - last_sent);
-                        }
-                        last_sent = now;
-                    }
-                }
-                let v = nav.plan_velocity(
-                    t0,
-                    walking,
+                let agent = (m.header.agent_x, m.header.agent_y, m.header.agent_yaw);
+                let tag = JobTag {
                     key,
-                    &view(m, g.kind),
-                    &spec,
-                    m.header.agent_x,
-                    m.header.agent_y,
-                    m.header.agent_yaw,
-                    &limits,
-                );
+                    goal: (u64::from(g.epoch) << 8) | u64::from(g.kind),
+                    goal_kind: g.kind,
+                    marks_version: nav.marks_version(),
+                    map_seq: m.header.seq,
+                    frame_stamp_ns: m.header.frame_stamp_ns,
+                    frame_received_ns: m.header.frame_received_ns,
+                };
+                let field_for = match background
+                    .as_mut()
+                    .map(|b| b.step(nav, tag, &view(m, g.kind), &spec, agent))
+                {
+                    Some(Ok(f)) => Some(f),
+                    Some(Err(e)) => {
+                        tracing::error!(error = %e, "re-planning inside the tick from now on");
+                        background = None;
+                        None
+                    }
+                    None => None,
+                };
+                let v = match field_for {
+                    Some(FieldFor::Nothing) => {
+                        // The first field for this goal is still being built: stand still.
+                        held += 1;
+                        VelocityCommand::default()
+                    }
+                    Some(_) => {
+                        cmd_map = background.as_ref().and_then(|b| b.front());
+                        nav.pursue(t0, walking, &spec, agent.0, agent.1, agent.2, &limits)
+                    }
+                    None => {
+                        if nav.will_replan(key) {
+                            let now = now_ns();
+                            if let Some(c) =
+                                keepalive::renewed(last_cmd.as_ref(), seq + 1, now, valid_ns)
+                            {
+                                seq += 1;
+                                cmds.publish(c);
+                                renewed += 1;
+                                if last_sent != 0 {
+                                    prof.record(sp_gap, now - last_sent);
+                                }
+                                last_sent = now;
+                            }
+                        }
+                        nav.plan_velocity(
+                            t0,
+                            walking,
+                            key,
+                            &view(m, g.kind),
+                            &spec,
+                            agent.0,
+                            agent.1,
+                            agent.2,
+                            &limits,
+                        )
+                    }
+                };
                 if let Some(t) = nav.take_replan_times() {
                     prof.record(sp_replan, t.total_ns);
                     prof.record(sp_fmm, t.fmm_ns);
@@ -494,13 +556,13 @@ fn realtime(
             prof.record(sp_gap, sent - last_sent);
         }
         last_sent = sent;
-        if let Some(m) = fresh_map.filter(|m| m.header.seq != answered_map) {
-            answered_map = m.header.seq;
-            if m.header.frame_stamp_ns != 0 {
-                prof.record(sp_f2c, sent.saturating_sub(m.header.frame_stamp_ns));
+        if let Some(m) = cmd_map.filter(|m| m.map_seq != answered_map) {
+            answered_map = m.map_seq;
+            if m.frame_stamp_ns != 0 {
+                prof.record(sp_f2c, sent.saturating_sub(m.frame_stamp_ns));
             }
-            if m.header.frame_received_ns != 0 {
-                prof.record(sp_r2c, sent.saturating_sub(m.header.frame_received_ns));
+            if m.frame_received_ns != 0 {
+                prof.record(sp_r2c, sent.saturating_sub(m.frame_received_ns));
             }
         }
         if took > period_ns {
@@ -522,7 +584,7 @@ fn realtime(
             tracing::info!(ticks = seq, deadline_misses = misses, latency = ?hist.summary(), "planner");
         }
     }
-    tracing::info!(ticks = seq, deadline_misses = misses, map_wakeups, stand_no_map = why_stand[0], stand_no_goal = why_stand[1], stand_no_link = why_stand[2], looked_around, renewed, stuck = nav.stuck_detections(), latency = ?hist.summary(), profile = %prof.log_line(), "planner stopping");
+    tracing::info!(ticks = seq, deadline_misses = misses, map_wakeups, stand_no_map = why_stand[0], stand_no_goal = why_stand[1], stand_no_link = why_stand[2], looked_around, renewed, held, replans_in_thread = background.as_ref().map_or(0, |b| b.submitted), replans_deferred = background.as_ref().map_or(0, |b| b.deferred), stuck = nav.stuck_detections(), latency = ?hist.summary(), profile = %prof.log_line(), "planner stopping");
     Ok(())
 }
 

@@ -8,8 +8,10 @@
 //! covering [c, c+1) x [r, r+1); headings are `atan2(d_row, d_col)`. With rows growing along
 //! world +y this is the usual counter-clockwise yaw, so TURN_LEFT adds +30 deg.
 
+pub mod background;
 pub mod collision;
 pub mod control_loop;
+pub mod field;
 pub mod fmm;
 pub mod fmm_cli;
 pub mod footprint;
@@ -21,6 +23,7 @@ pub mod keepalive;
 pub mod local_policy;
 pub mod navigate;
 pub mod pocket;
+pub mod replan_thread;
 mod sight;
 pub mod stuck;
 

@@ -5,16 +5,13 @@
 use std::collections::HashMap;
 
 use crate::collision::{mark_block, CollisionEvent, CollisionHandler, CollisionParams};
-use crate::fmm::{FastMarcher, SolveOptions, Sources};
+use crate::field::{FieldGeometry, Marks, PlannedField};
 use crate::footprint::Footprint;
-use crate::goal_cells::{disc, lay_goal, nearest_reached};
-use crate::inflate::{build_traversible, Inflater, TraversibleParams};
+use crate::inflate::TraversibleParams;
 use crate::local_policy::{
     segment_clear, velocity_command, Action, Decision, DiscreteParams, DiscretePolicy, Pose2,
     PursuitParams, VelocityCommand, VelocityLimits,
 };
-use crate::pocket::PocketProbe;
-use crate::sight::Sight;
 use crate::stuck::{StuckMonitor, StuckParams};
 
 /// The planner's view of one map window (u8 channels, row-major, rows north, columns east).
@@ -46,7 +43,7 @@ impl MapView<'_> {
         )
     }
 
-    fn cell_of(&self, x: f32, y: f32) -> Option<(usize, usize)> {
+    pub(crate) fn cell_of(&self, x: f32, y: f32) -> Option<(usize, usize)> {
         let (cx, cy) = self.to_cells(x, y);
         (cx >= 0.0 && cy >= 0.0 && (cx as usize) < self.cols && (cy as usize) < self.rows)
             .then_some((cy as usize, cx as usize))
@@ -104,15 +101,6 @@ impl Default for NavParams {
 
 /// Collision marks this close to the agent are dropped when they make the goal unreachable.
 const FORGET_MARKS_RADIUS_M: f32 = 0.6;
-/// A blocked entrance keeps this far from the agent: a forward step and a cell.
-const BLOCK_CLEARANCE_M: f32 = 0.3;
-
-/// Collision marks of one floor: a world-fixed grid with its own origin.
-struct Marks {
-    origin: (f32, f32),
-    res: f32,
-    cells: HashMap<(i32, i32), ()>,
-}
 
 /// How long the last re-plan took (for the profiler): building the traversible grid (inflation,
 /// marks) plus the fast marching solve, and the solve alone.
@@ -133,60 +121,44 @@ pub struct DiscreteOutcome {
 
 pub struct Navigator {
     pub params: NavParams,
-    inflater: Inflater,
-    blocked: Vec<u8>,
-    trav: Vec<u8>,
-    goal_mask: Vec<u8>,
-    window_marks: Vec<u8>,
+    field: PlannedField,
     mark_scratch: Vec<u8>,
-    pocket: PocketProbe,
-    fmm: FastMarcher,
     policy: DiscretePolicy,
     collision: CollisionHandler,
     marks: HashMap<i32, Marks>,
     last: Option<(Action, f32, f32, i32)>,
     field_key: Option<u64>,
-    replan_times: Option<ReplanTimes>,
     stuck: StuckMonitor,
     forgotten_marks: u64,
-    /// The goal was unreachable from the agent: the field leads to the reachable cell nearest
-    /// to it instead, where the agent must not STOP unless that cell is near the goal. Holds
-    /// how far that cell is from the goal point, cells.
-    approaching: Option<f32>,
+    marks_version: u64,
 }
 
 impl Navigator {
     pub fn new(params: NavParams) -> Self {
         Self {
             params,
-            inflater: Inflater::new(),
-            blocked: Vec::new(),
-            trav: Vec::new(),
-            goal_mask: Vec::new(),
-            window_marks: Vec::new(),
+            field: PlannedField::default(),
             mark_scratch: Vec::new(),
-            pocket: PocketProbe::default(),
-            fmm: FastMarcher::new(),
             policy: DiscretePolicy::new(params.discrete),
             collision: CollisionHandler::new(params.collision),
             marks: HashMap::new(),
             last: None,
             field_key: None,
-            replan_times: None,
             stuck: StuckMonitor::new(params.stuck),
             forgotten_marks: 0,
-            approaching: None,
+            marks_version: 0,
         }
     }
 
     /// The timing of the re-plan since the last call, if there was one.
     pub fn take_replan_times(&mut self) -> Option<ReplanTimes> {
-        self.replan_times.take()
+        self.field.replan_times.take()
     }
 
     /// Forget everything episode-specific.
     pub fn reset_episode(&mut self) {
         self.marks.clear();
+        self.marks_version += 1;
         self.collision.reset_episode();
         self.policy.reset();
         self.last = None;
@@ -211,7 +183,7 @@ impl Navigator {
     /// success zone reaches that far). Both modes ask this.
     pub fn goal_is_stoppable(&self) -> bool {
         let near = self.params.discrete.approach_stop_cells;
-        self.approaching.is_none_or(|off| off <= near)
+        self.field.approaching.is_none_or(|off| off <= near)
     }
 
     /// Real-time stuck detections so far.
@@ -225,108 +197,7 @@ impl Navigator {
 
     /// The traversible grid of the last plan (1 free), for tests and logs.
     pub fn traversible(&self) -> &[u8] {
-        &self.trav
-    }
-
-    /// Builds traversible + goal field. Returns false if the goal or agent is off the map.
-    fn prepare(&mut self, map: &MapView, goal: &GoalSpec, agent: Pose2) -> bool {
-        let start = std::time::Instant::now();
-        self.approaching = None;
-        let n = map.rows * map.cols;
-        self.blocked.resize(n, 0);
-        self.trav.resize(n, 0);
-        self.goal_mask.clear();
-        self.goal_mask.resize(n, 0);
-        self.window_marks.clear();
-        self.window_marks.resize(n, 0);
-        if let Some(m) = self.marks.get(&map.floor) {
-            for &(ix, iy) in m.cells.keys() {
-                let (x, y) = (
-                    m.origin.0 + (ix as f32 + 0.5) * m.res,
-                    m.origin.1 + (iy as f32 + 0.5) * m.res,
-                );
-                if let Some((r, c)) = map.cell_of(x, y) {
-                    self.window_marks[r * map.cols + c] = 1;
-                }
-            }
-        }
-        let agent_cell = agent.cell();
-        let agent_rc = (agent_cell.0 >= 0 && agent_cell.1 >= 0)
-            .then_some((agent_cell.0 as usize, agent_cell.1 as usize));
-        // Stairs are kept off so that a flight is not stepped onto from its side; a robot they
-        // shut in (on a stair cell after a climb that timed out, on a landing the map did not
-        // label as stairs) has to walk off along the flight (`pocket`).
-        let threshold = self.params.traversible.obstacle_threshold;
-        let avoid = map.avoid.filter(|a| {
-            a.len() == n
-                && !agent_rc.is_some_and(|rc| {
-                    self.pocket
-                        .shut_in(a, map.obstacle, threshold, (map.rows, map.cols), rc)
-                })
-        });
-        if let Some(avoid) = avoid {
-            for (m, &a) in self.window_marks.iter_mut().zip(avoid) {
-                *m |= u8::from(a > 0);
-            }
-        }
-        if let Some((bx, by, br)) = goal.block {
-            // Never over the agent: it enters a flight wherever the estimate of its entrance
-            // was off, and a disc round it boxes it in (val 00110: on the stairs 0.48 m from
-            // the point, turning on the spot until the climb timed out).
-            let (cx, cy) = map.to_cells(bx, by);
-            let away_m = (agent.x - cx).hypot(agent.y - cy) * map.resolution_m;
-            let r = br.min(away_m - BLOCK_CLEARANCE_M);
-            if r > 0.0 {
-                disc(&mut self.window_marks, map, bx, by, r);
-            }
-        }
-        if build_traversible(
-            &mut self.inflater,
-            map.obstacle,
-            Some(&self.window_marks),
-            map.rows,
-            map.cols,
-            agent_rc,
-            &self.params.traversible,
-            &mut self.blocked,
-            &mut self.trav,
-        )
-        .is_err()
-        {
-            return false;
-        }
-        let sight = self.sight(map);
-        if !lay_goal(&mut self.goal_mask, &self.trav, map, goal, sight.as_ref()) {
-            return false;
-        }
-        // The local policies only read cells nearer the goal than the agent (the ring ahead and
-        // the descent path): the front can stop once the agent's cell is final.
-        let opts = SolveOptions {
-            stop_at: agent_rc.filter(|&(r, c)| r < map.rows && c < map.cols),
-            ..SolveOptions::default()
-        };
-        let fmm_start = std::time::Instant::now();
-        let _span = tracing::debug_span!("fmm", rows = map.rows, cols = map.cols).entered();
-        let ok = self
-            .fmm
-            .solve(
-                &self.trav,
-                map.rows,
-                map.cols,
-                Sources::Mask(&self.goal_mask),
-                &opts,
-            )
-            .is_ok();
-        if let (true, true, Some((r, c))) = (ok, goal.approach_if_cut_off, opts.stop_at) {
-            if !self.fmm.distance(r as isize, c as isize).is_finite() {
-                self.approach_nearest_reachable(map, goal, (r, c), &opts);
-            }
-        }
-        self.replan_times = Some(ReplanTimes {
-            total_ns: start.elapsed().as_nanos() as u64,
-            fmm_ns: fmm_start.elapsed().as_nanos() as u64,
-        });
-        ok
+        &self.field.trav
     }
 
     fn pose_in(map: &MapView, x: f32, y: f32, yaw: f32) -> Pose2 {
@@ -360,7 +231,7 @@ impl Navigator {
                     .after_forward(prev, pose, &mut grid, map.rows, map.cols)
                 {
                     collided = true;
-                    self.remember_marks(map, &grid);
+                    self.remember_marks(&FieldGeometry::of(map), &grid);
                 }
                 self.mark_scratch = grid;
             }
@@ -371,8 +242,9 @@ impl Navigator {
         // obstacles, not map evidence: forget the nearby ones and plan again.
         // Ringed in by marks with the goal still reachable on the field (through gaps a step
         // cannot take) is the same trap: turning on the spot would last for good.
-        let cut_off =
-            self.approaching.is_some() || !decision.distance_cells.is_finite() || decision.boxed_in;
+        let cut_off = self.field.approaching.is_some()
+            || !decision.distance_cells.is_finite()
+            || decision.boxed_in;
         if cut_off && self.forget_marks_near(map, x, y) > 0 {
             decision = self.decide_discrete(map, goal, pose);
         }
@@ -406,10 +278,11 @@ impl Navigator {
         yaw: f32,
         limits: &VelocityLimits,
     ) -> VelocityCommand {
-        let pose = Self::pose_in(map, x, y, yaw);
         if self.field_key != Some(key) {
             self.field_key = None;
-            if !self.prepare(map, goal, pose) {
+            let pose = Self::pose_in(map, x, y, yaw);
+            let marks = self.marks.get(&map.floor);
+            if !self.field.prepare(&self.params, marks, map, goal, pose) {
                 return VelocityCommand {
                     blocked: true,
                     ..VelocityCommand::default()
@@ -417,6 +290,25 @@ impl Navigator {
             }
             self.field_key = Some(key);
         }
+        self.pursue(now_ns, walking, goal, x, y, yaw, limits)
+    }
+
+    /// The pursuit step of [`Self::plan_velocity`] on the field in hand, whether built by it
+    /// or installed from the re-plan thread ([`Self::install_field`]), with poses read in
+    /// that field's own grid. No field yet: a blocked (zero) command.
+    #[allow(clippy::too_many_arguments)]
+    pub fn pursue(
+        &mut self,
+        now_ns: u64,
+        walking: bool,
+        goal: &GoalSpec,
+        x: f32,
+        y: f32,
+        yaw: f32,
+        limits: &VelocityLimits,
+    ) -> VelocityCommand {
+        let geo = self.field.geometry;
+        let pose = geo.pose(x, y, yaw);
         let pursuit = PursuitParams {
             slow_radius_m: if goal.pass_through {
                 0.0
@@ -425,22 +317,22 @@ impl Navigator {
             },
             ..self.params.pursuit
         };
-        let wanted = velocity_command(&self.fmm, &self.trav, pose, limits, &pursuit);
+        let wanted = velocity_command(&self.field.fmm, &self.field.trav, pose, limits, &pursuit);
         let sp = self.params.stuck;
-        let trav = &self.trav;
+        let trav = &self.field.trav;
         let rear_clear = || {
-            let back = (sp.backup_speed * sp.backup_s + 0.15) / map.resolution_m;
+            let back = (sp.backup_speed * sp.backup_s + 0.15) / geo.resolution_m;
             let (s, c) = pose.heading.sin_cos();
             let (bx, by) = (pose.x - back * c, pose.y - back * s);
-            segment_clear(trav, map.rows, map.cols, pose.x, pose.y, bx, by)
+            segment_clear(trav, geo.rows, geo.cols, pose.x, pose.y, bx, by)
         };
         let out = self.stuck.step(now_ns, x, y, wanted, rear_clear, walking);
         if out.mark_ahead {
             let mut grid = std::mem::take(&mut self.mark_scratch);
             grid.clear();
-            grid.resize(map.rows * map.cols, 0);
-            let marked = mark_block(pose, 4.0, 3, 5, &mut grid, map.rows, map.cols);
-            self.remember_marks(map, &grid);
+            grid.resize(geo.rows * geo.cols, 0);
+            let marked = mark_block(pose, 4.0, 3, 5, &mut grid, geo.rows, geo.cols);
+            self.remember_marks(&geo, &grid);
             self.mark_scratch = grid;
             // The next tick re-solves around the marks.
             self.field_key = None;
@@ -449,61 +341,37 @@ impl Navigator {
         out.cmd
     }
 
-    /// The goal is cut off from the agent (an object behind furniture that closed the way, a
-    /// mis-mapped wall): heads for the cell the agent can reach that is nearest to the goal, so
-    /// it moves and looks again instead of turning on the spot until the episode ends.
-    fn approach_nearest_reachable(
-        &mut self,
-        map: &MapView,
-        goal: &GoalSpec,
-        agent: (usize, usize),
-        opts: &SolveOptions,
-    ) {
-        let from_agent = SolveOptions {
-            stop_at: None,
-            ..*opts
-        };
-        if self
-            .fmm
-            .solve(
-                &self.trav,
-                map.rows,
-                map.cols,
-                Sources::Cells(&[agent]),
-                &from_agent,
-            )
-            .is_err()
-        {
-            return;
-        }
-        let sight = self.sight(map);
-        let Some((d2, r, c)) = nearest_reached(&self.fmm, map, goal, sight.as_ref()) else {
-            return;
-        };
-        self.goal_mask.fill(0);
-        self.goal_mask[r * map.cols + c] = 1;
-        self.approaching = Some(d2.sqrt());
-        tracing::debug!(
-            row = r,
-            col = c,
-            off_m = d2.sqrt() * map.resolution_m,
-            "goal unreachable; heading for the nearest reachable cell"
-        );
-        let _ = self.fmm.solve(
-            &self.trav,
-            map.rows,
-            map.cols,
-            Sources::Mask(&self.goal_mask),
-            opts,
-        );
+    /// The key of the field in hand, None when it must be built again.
+    pub fn field_key(&self) -> Option<u64> {
+        self.field_key
     }
 
-    /// What hides an object goal on this map, if the sight test is on and the map can tell.
-    fn sight<'m>(&self, map: &MapView<'m>) -> Option<Sight<'m>> {
-        self.params
-            .stop_in_sight
-            .then(|| Sight::of(map, self.params.traversible.obstacle_threshold))
-            .flatten()
+    /// Counts every change to the collision marks: a field built from older marks is stale.
+    pub fn marks_version(&self) -> u64 {
+        self.marks_version
+    }
+
+    /// A copy of one floor's collision marks, for a field built elsewhere.
+    pub fn marks_of(&self, floor: i32) -> Option<Marks> {
+        self.marks.get(&floor).cloned()
+    }
+
+    /// Put in a field built elsewhere for `key` from the marks of `marks_version`, and give
+    /// back the one it replaces (its buffers, to build the next one in). A field from older
+    /// marks is used but counts as stale, so the next one is built with the new marks.
+    pub fn install_field(
+        &mut self,
+        field: PlannedField,
+        key: u64,
+        marks_version: u64,
+    ) -> PlannedField {
+        self.field_key = (marks_version == self.marks_version).then_some(key);
+        std::mem::replace(&mut self.field, field)
+    }
+
+    fn prepare(&mut self, map: &MapView, goal: &GoalSpec, pose: Pose2) -> bool {
+        let marks = self.marks.get(&map.floor);
+        self.field.prepare(&self.params, marks, map, goal, pose)
     }
 
     fn decide_discrete(&mut self, map: &MapView, goal: &GoalSpec, pose: Pose2) -> Decision {
@@ -512,11 +380,11 @@ impl Navigator {
             let footprint = (self.params.footprint_radius > 0).then_some(Footprint {
                 obstacle: map.obstacle,
                 threshold: self.params.traversible.obstacle_threshold,
-                marks: &self.window_marks,
+                marks: &self.field.window_marks,
                 radius: self.params.footprint_radius,
             });
             self.policy
-                .act_with(&self.fmm, &self.trav, footprint, pose, stop)
+                .act_with(&self.field.fmm, &self.field.trav, footprint, pose, stop)
         } else {
             Decision {
                 action: Action::TurnLeft,
@@ -545,6 +413,7 @@ impl Navigator {
         });
         let forgotten = before - m.cells.len();
         if forgotten > 0 {
+            self.marks_version += 1;
             self.forgotten_marks += forgotten as u64;
             tracing::debug!(
                 x,
@@ -561,7 +430,8 @@ impl Navigator {
         self.forgotten_marks
     }
 
-    fn remember_marks(&mut self, map: &MapView, grid: &[u8]) {
+    fn remember_marks(&mut self, map: &FieldGeometry, grid: &[u8]) {
+        self.marks_version += 1;
         let m = self.marks.entry(map.floor).or_insert_with(|| Marks {
             origin: (map.origin_x, map.origin_y),
             res: map.resolution_m,
@@ -569,10 +439,7 @@ impl Navigator {
         });
         for (i, _) in grid.iter().enumerate().filter(|(_, &v)| v > 0) {
             let (r, c) = (i / map.cols, i % map.cols);
-            let (wx, wy) = (
-                map.origin_x + (c as f32 + 0.5) * map.resolution_m,
-                map.origin_y + (r as f32 + 0.5) * map.resolution_m,
-            );
+            let (wx, wy) = map.world(r, c);
             let key = (
                 ((wx - m.origin.0) / m.res).floor() as i32,
                 ((wy - m.origin.1) / m.res).floor() as i32,

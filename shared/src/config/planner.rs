@@ -12,6 +12,15 @@ pub struct PlannerConfig {
     /// Real time: also answer every new local map at once instead of at the next tick (the
     /// fixed rate still holds between maps).
     pub wake_on_map: bool,
+    /// Real time: re-plans (inflation and fast marching for a new map or goal) run on their
+    /// own thread, and the tick pursues the field in hand until the new one is in, so a
+    /// re-plan longer than a period does not hold up the command. Off = inside the tick, with
+    /// the last command sent again before each re-plan to cover it.
+    pub replan_in_thread: bool,
+    /// ... and the tick that hands a re-plan over waits this long for it (most take a few
+    /// ms), so a cheap re-plan is answered in the same tick and only a long one is deferred.
+    /// Under one period of `rate_hz`.
+    pub replan_wait_ms: f32,
     /// How long a command stays valid (the driver's deadman uses it).
     pub cmd_valid_ms: u64,
     /// Maps or poses older than this are stale: stand still.
@@ -73,6 +82,8 @@ impl Default for PlannerConfig {
         Self {
             rate_hz: 50.0,
             wake_on_map: true,
+            replan_in_thread: true,
+            replan_wait_ms: 8.0,
             cmd_valid_ms: 40,
             stale_ms: 1000,
             robot_radius_m: 0.18,
@@ -105,6 +116,15 @@ impl PlannerConfig {
             p.add(
                 "planner.cmd_valid_ms",
                 "must be at least 1.5 periods of planner.rate_hz",
+            );
+        }
+        if self.rate_hz > 0.0
+            && !(self.replan_wait_ms >= 0.0 && self.replan_wait_ms < 800.0 / self.rate_hz)
+        {
+            // Waiting longer would leave too little of the period to publish in.
+            p.add(
+                "planner.replan_wait_ms",
+                "must be >= 0 and under 0.8 periods of planner.rate_hz",
             );
         }
         if self.stale_ms < 50 {

@@ -1,0 +1,91 @@
+//! Real-time re-planning off the control tick, in the "anytime" shape: a tick that needs a new
+//! field (a new map or goal) hands the re-plan to the thread and waits a few milliseconds for
+//! it, so a cheap one is answered at once; a long one is left running and the tick answers
+//! with what it has: the field of the same goal from an older map, the previous point along a
+//! flight, or, for a goal with no field yet, standing still. The field is installed on the
+//! first tick after it is done.
+
+use std::time::Duration;
+
+use crate::navigate::{GoalSpec, MapView, NavParams, Navigator};
+use crate::replan_thread::{JobTag, ReplanThread, ThreadGone};
+
+/// What the navigator's field can do for the goal of a tick.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FieldFor {
+    /// Built for this goal (from this map or an older one).
+    ThisGoal,
+    /// Built for an earlier point along the same flight: walked on, as the points are.
+    EarlierPoint,
+    /// Nothing to pursue yet.
+    Nothing,
+}
+
+pub struct BackgroundPlanner {
+    thread: ReplanThread,
+    wait: Duration,
+    /// What the navigator's field was built for, if it can be pursued.
+    front: Option<JobTag>,
+    /// Re-plans handed over, and those not done within the tick's wait.
+    pub submitted: u64,
+    pub deferred: u64,
+}
+
+impl BackgroundPlanner {
+    pub fn spawn(params: NavParams, wait: Duration) -> std::io::Result<Self> {
+        Ok(Self {
+            thread: ReplanThread::spawn(params)?,
+            wait,
+            front: None,
+            submitted: 0,
+            deferred: 0,
+        })
+    }
+
+    /// Install a finished field; if the navigator's field is not for `tag.key` and no re-plan
+    /// is in flight, hand one over and wait up to the configured time for it.
+    pub fn step(
+        &mut self,
+        nav: &mut Navigator,
+        tag: JobTag,
+        map: &MapView,
+        goal: &GoalSpec,
+        agent: (f32, f32, f32),
+    ) -> Result<FieldFor, ThreadGone> {
+        if let Some(built) = self.thread.try_take()? {
+            self.install(nav, built);
+        }
+        if nav.field_key() != Some(tag.key) && !self.thread.busy() {
+            let marks = nav.marks_of(map.floor);
+            if self.thread.submit(tag, map, goal, agent, marks)? {
+                self.submitted += 1;
+                match self.thread.wait(self.wait)? {
+                    Some(built) => self.install(nav, built),
+                    None => self.deferred += 1,
+                }
+            }
+        }
+        Ok(self.field_for(&tag, goal))
+    }
+
+    fn install(&mut self, nav: &mut Navigator, built: crate::replan_thread::Built) {
+        let tag = built.tag;
+        let old = nav.install_field(built.field, tag.key, tag.marks_version);
+        self.thread.give_back(old);
+        self.front = built.ok.then_some(tag);
+    }
+
+    /// Whether the field in hand serves the goal of `tag`.
+    pub fn field_for(&self, tag: &JobTag, goal: &GoalSpec) -> FieldFor {
+        match self.front {
+            Some(f) if f.goal == tag.goal => FieldFor::ThisGoal,
+            Some(f) if goal.pass_through && f.goal_kind == tag.goal_kind => FieldFor::EarlierPoint,
+            _ => FieldFor::Nothing,
+        }
+    }
+
+    /// The map the field in hand was built from (its sequence number and frame stamps).
+    pub fn front(&self) -> Option<JobTag> {
+        self.front
+    }
+}

@@ -1,0 +1,184 @@
+//! Re-planning on the re-plan thread (`background`): the field it builds is the one the tick
+//! would have built, a re-plan that outlasts the tick's wait leaves the tick the field in hand,
+//! and collision marks made meanwhile reach the next re-plan.
+
+mod common;
+
+use std::time::{Duration, Instant};
+
+use mfnp_planner::background::{BackgroundPlanner, FieldFor};
+use mfnp_planner::local_policy::VelocityLimits;
+use mfnp_planner::navigate::{NavParams, Navigator};
+use mfnp_planner::replan_thread::JobTag;
+
+const MS: u64 = 1_000_000;
+const KIND_FRONTIER: u8 = 1;
+const KIND_TRAVERSE: u8 = 3;
+
+fn tag(map_seq: u64, epoch: u64, kind: u8, nav: &Navigator) -> JobTag {
+    JobTag {
+        key: map_seq ^ (epoch << 40) ^ (u64::from(kind) << 56),
+        goal: (epoch << 8) | u64::from(kind),
+        goal_kind: kind,
+        marks_version: nav.marks_version(),
+        map_seq,
+        ..JobTag::default()
+    }
+}
+
+/// Steps until the field for `t`'s goal is in hand, at most 10 s.
+fn until_this_goal(
+    bg: &mut BackgroundPlanner,
+    nav: &mut Navigator,
+    t: JobTag,
+    map: &mfnp_planner::navigate::MapView,
+    goal: &mfnp_planner::navigate::GoalSpec,
+    agent: (f32, f32, f32),
+) {
+    let deadline = Instant::now() + Duration::from_secs(10);
+    while bg.step(nav, t, map, goal, agent).unwrap() != FieldFor::ThisGoal
+        || nav.field_key() != Some(t.key)
+    {
+        assert!(Instant::now() < deadline, "no field within 10 s");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+}
+
+#[test]
+fn the_threads_field_gives_the_command_the_tick_would_have_given() {
+    let mut rng = common::Lcg(7);
+    let (rows, cols) = (160, 160);
+    let free = common::random_boxes(rows, cols, 25, 4, 14, &mut rng);
+    // The mapper's obstacle channel: high where blocked.
+    let obstacle: Vec<u8> = free.iter().map(|&f| if f > 0 { 0 } else { 255 }).collect();
+    let map = common::open_map(&obstacle, rows, cols);
+    let goal = common::goal_at(6.5, 6.0, 0.2);
+    let lim = VelocityLimits::TROT;
+    let mut compared = 0;
+    for (x, y, yaw) in [
+        (0.6, 0.6, 0.0),
+        (1.5, 6.5, 1.0),
+        (7.0, 1.2, -2.0),
+        (4.0, 4.0, 3.0),
+    ] {
+        let col = (x / 0.05) as usize;
+        let row = (y / 0.05) as usize;
+        if free[row * cols + col] == 0 {
+            continue;
+        }
+        let mut inline = Navigator::new(NavParams::default());
+        let want = inline.plan_velocity(0, true, 1, &map, &goal, x, y, yaw, &lim);
+        let mut nav = Navigator::new(NavParams::default());
+        let mut bg = BackgroundPlanner::spawn(nav.params, Duration::from_secs(5)).unwrap();
+        let t = tag(1, 1, KIND_FRONTIER, &nav);
+        // A wait far longer than the re-plan: answered in the tick that asked.
+        assert_eq!(
+            bg.step(&mut nav, t, &map, &goal, (x, y, yaw)).unwrap(),
+            FieldFor::ThisGoal
+        );
+        let got = nav.pursue(0, true, &goal, x, y, yaw, &lim);
+        assert_eq!(got, want, "agent at ({x}, {y})");
+        assert_eq!(inline.traversible(), nav.traversible());
+        assert_eq!((bg.submitted, bg.deferred), (1, 0));
+        compared += 1;
+    }
+    assert!(compared >= 3, "only {compared} poses were free");
+}
+
+#[test]
+fn a_replan_longer_than_the_wait_leaves_the_tick_the_field_in_hand() {
+    // 960x960 open cells: a re-plan of tens of ms against a wait of none.
+    let (rows, cols) = (960, 960);
+    let obstacle = vec![0u8; rows * cols];
+    let map = common::open_map(&obstacle, rows, cols);
+    let goal = common::goal_at(45.0, 45.0, 0.2);
+    let agent = (2.0, 2.0, 0.7);
+    let lim = VelocityLimits::TROT;
+    let mut nav = Navigator::new(NavParams::default());
+    let mut bg = BackgroundPlanner::spawn(nav.params, Duration::ZERO).unwrap();
+
+    // A goal with no field yet: nothing to pursue until the first one is in.
+    let first = tag(1, 1, KIND_FRONTIER, &nav);
+    assert_eq!(
+        bg.step(&mut nav, first, &map, &goal, agent).unwrap(),
+        FieldFor::Nothing
+    );
+    assert_eq!(bg.deferred, 1);
+    until_this_goal(&mut bg, &mut nav, first, &map, &goal, agent);
+    let v = nav.pursue(0, true, &goal, agent.0, agent.1, agent.2, &lim);
+    assert!(v.vx > 0.0 && !v.blocked, "{v:?}");
+
+    // A newer map of the same goal: the older map's field is pursued meanwhile.
+    let newer = tag(2, 1, KIND_FRONTIER, &nav);
+    assert_eq!(
+        bg.step(&mut nav, newer, &map, &goal, agent).unwrap(),
+        FieldFor::ThisGoal
+    );
+    assert_eq!(
+        nav.field_key(),
+        Some(first.key),
+        "still the first map's field"
+    );
+    assert_eq!(bg.front().map(|f| f.map_seq), Some(1));
+    assert_eq!(
+        nav.pursue(0, true, &goal, agent.0, agent.1, agent.2, &lim),
+        v
+    );
+
+    // A new goal while that re-plan runs: no field for it, and nothing handed over twice.
+    let other = tag(2, 2, KIND_FRONTIER, &nav);
+    assert_eq!(
+        bg.step(&mut nav, other, &map, &goal, agent).unwrap(),
+        FieldFor::Nothing
+    );
+    assert_eq!(bg.submitted, 2);
+    // A point further along a flight is walked on with the earlier point's field.
+    let along = tag(2, 3, KIND_TRAVERSE, &nav);
+    let through = mfnp_planner::navigate::GoalSpec {
+        pass_through: true,
+        ..goal
+    };
+    let earlier = tag(2, 2, KIND_TRAVERSE, &nav);
+    until_this_goal(&mut bg, &mut nav, earlier, &map, &through, agent);
+    assert_eq!(
+        bg.step(&mut nav, along, &map, &through, agent).unwrap(),
+        FieldFor::EarlierPoint
+    );
+    until_this_goal(&mut bg, &mut nav, along, &map, &through, agent);
+}
+
+/// The navigator on an open map, the pose pinned (an obstacle the map does not show): the
+/// marks it makes must reach the re-plan the thread builds next.
+#[test]
+fn marks_made_while_pinned_reach_the_threads_next_field() {
+    let (rows, cols) = (80, 80);
+    let obstacle = vec![0u8; rows * cols];
+    let map = common::open_map(&obstacle, rows, cols);
+    let goal = common::goal_at(3.5, 2.0, 0.2);
+    let (x, y, yaw) = (1.0, 2.0, 0.0);
+    let lim = VelocityLimits::TROT;
+    let mut nav = Navigator::new(NavParams::default());
+    let mut bg = BackgroundPlanner::spawn(nav.params, Duration::from_secs(5)).unwrap();
+    let mut t = 0;
+    let mut free = Vec::new();
+    for _ in 0..200 {
+        t += 20 * MS;
+        let jt = tag(1, 1, KIND_FRONTIER, &nav);
+        assert_eq!(
+            bg.step(&mut nav, jt, &map, &goal, (x, y, yaw)).unwrap(),
+            FieldFor::ThisGoal
+        );
+        let _ = nav.pursue(t, true, &goal, x, y, yaw, &lim);
+        free.push(nav.traversible().iter().filter(|&&v| v > 0).count());
+    }
+    assert_eq!(nav.stuck_detections(), 1);
+    assert_eq!(bg.submitted, 2, "one field, then one with the marks");
+    assert!(
+        free.last() < free.first(),
+        "{:?} -> {:?}",
+        free.first(),
+        free.last()
+    );
+    let (r, c) = ((y / 0.05) as usize, (x / 0.05) as usize + 5);
+    assert_eq!(nav.traversible()[r * cols + c], 0);
+}
