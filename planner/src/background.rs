@@ -2,13 +2,14 @@
 //! field (a new map or goal) hands the re-plan to the thread and waits a few milliseconds for
 //! it, so a cheap one is answered at once; a long one is left running and the tick answers
 //! with what it has: the field of the same goal from an older map, the previous point along a
-//! flight, or, for a goal with no field yet, standing still. The field is installed on the
-//! first tick after it is done.
+//! flight, or, for a goal with no field yet, standing still. The loop sleeps on the re-plan in
+//! flight (no newer map can be handed over meanwhile) and ticks as soon as it is done, when
+//! the field is installed.
 
 use std::time::Duration;
 
 use crate::navigate::{GoalSpec, MapView, NavParams, Navigator};
-use crate::replan_thread::{JobTag, ReplanThread, ThreadGone};
+use crate::replan_thread::{Built, JobTag, ReplanThread, ThreadGone};
 
 /// What the navigator's field can do for the goal of a tick.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -26,6 +27,10 @@ pub struct BackgroundPlanner {
     wait: Duration,
     /// What the navigator's field was built for, if it can be pursued.
     front: Option<JobTag>,
+    /// A field that came in while the loop slept, installed by the next step.
+    finished: Option<Built>,
+    /// The thread was found gone while the loop slept: the next step says so.
+    gone: bool,
     /// Re-plans handed over, and those not done within the tick's wait.
     pub submitted: u64,
     pub deferred: u64,
@@ -37,6 +42,8 @@ impl BackgroundPlanner {
             thread: ReplanThread::spawn(params)?,
             wait,
             front: None,
+            finished: None,
+            gone: false,
             submitted: 0,
             deferred: 0,
         })
@@ -52,6 +59,12 @@ impl BackgroundPlanner {
         goal: &GoalSpec,
         agent: (f32, f32, f32),
     ) -> Result<FieldFor, ThreadGone> {
+        if self.gone {
+            return Err(ThreadGone);
+        }
+        if let Some(built) = self.finished.take() {
+            self.install(nav, built);
+        }
         if let Some(built) = self.thread.try_take()? {
             self.install(nav, built);
         }
@@ -68,7 +81,28 @@ impl BackgroundPlanner {
         Ok(self.field_for(&tag, goal))
     }
 
-    fn install(&mut self, nav: &mut Navigator, built: crate::replan_thread::Built) {
+    /// A re-plan is in flight.
+    pub fn busy(&self) -> bool {
+        self.thread.busy()
+    }
+
+    /// Sleep until the re-plan in flight is done, at most `timeout`; true when it is (the
+    /// loop then ticks at once, as for a new map, and the step installs it).
+    pub fn wait_finished(&mut self, timeout: Duration) -> bool {
+        match self.thread.wait(timeout) {
+            Ok(Some(built)) => {
+                self.finished = Some(built);
+                true
+            }
+            Ok(None) => false,
+            Err(ThreadGone) => {
+                self.gone = true;
+                true
+            }
+        }
+    }
+
+    fn install(&mut self, nav: &mut Navigator, built: Built) {
         let tag = built.tag;
         let old = nav.install_field(built.field, tag.key, tag.marks_version);
         self.thread.give_back(old);

@@ -350,6 +350,7 @@ fn realtime(
     );
     let sp_gap = prof.span("cmd_gap", "nav/cmd publication -> the next one");
     let (mut answered_map, mut last_sent, mut map_wakeups) = (0u64, 0u64, 0u64);
+    let mut field_wakeups = 0u64;
     let waker = cfg.planner.wake_on_map.then(Waker::new).and_then(|w| {
         w.map_err(|e| tracing::warn!(error = %e, "no map wake-ups: fixed rate only"))
             .ok()
@@ -363,11 +364,20 @@ fn realtime(
     let mut ready = false;
     while !shutdown.requested() {
         // Sleep until the next tick; with wake_on_map a new map ends the sleep early.
-        let mut new_map = false;
+        let (mut new_map, mut field_done) = (false, false);
         loop {
             let now = now_ns();
             if now >= next {
                 break;
+            }
+            // A re-plan in flight: no newer map can be handed over until it is done, so sleep
+            // on it instead and answer with its field at once.
+            if let Some(b) = background.as_mut().filter(|b| b.busy()) {
+                if b.wait_finished(Duration::from_nanos(next - now)) {
+                    field_done = true;
+                    break;
+                }
+                continue;
             }
             let Some(w) = &map_waker else {
                 std::thread::sleep(Duration::from_nanos(next - now));
@@ -382,7 +392,9 @@ fn realtime(
         let t0 = now_ns();
         let _tick = tracing::debug_span!("planner_tick").entered();
         let early = t0 < next;
-        if early {
+        if early && field_done {
+            field_wakeups += 1;
+        } else if early {
             map_wakeups += 1;
         } else {
             prof.record(sp_late, t0 - next);
@@ -584,7 +596,7 @@ fn realtime(
             tracing::info!(ticks = seq, deadline_misses = misses, latency = ?hist.summary(), "planner");
         }
     }
-    tracing::info!(ticks = seq, deadline_misses = misses, map_wakeups, stand_no_map = why_stand[0], stand_no_goal = why_stand[1], stand_no_link = why_stand[2], looked_around, renewed, held, replans_in_thread = background.as_ref().map_or(0, |b| b.submitted), replans_deferred = background.as_ref().map_or(0, |b| b.deferred), stuck = nav.stuck_detections(), latency = ?hist.summary(), profile = %prof.log_line(), "planner stopping");
+    tracing::info!(ticks = seq, deadline_misses = misses, map_wakeups, field_wakeups, stand_no_map = why_stand[0], stand_no_goal = why_stand[1], stand_no_link = why_stand[2], looked_around, renewed, held, replans_in_thread = background.as_ref().map_or(0, |b| b.submitted), replans_deferred = background.as_ref().map_or(0, |b| b.deferred), stuck = nav.stuck_detections(), latency = ?hist.summary(), profile = %prof.log_line(), "planner stopping");
     Ok(())
 }
 

@@ -104,7 +104,17 @@ fn a_replan_longer_than_the_wait_leaves_the_tick_the_field_in_hand() {
         FieldFor::Nothing
     );
     assert_eq!(bg.deferred, 1);
-    until_this_goal(&mut bg, &mut nav, first, &map, &goal, agent);
+    assert!(bg.busy());
+    // The loop sleeps on it and ticks once it is done; that tick installs it.
+    assert!(
+        bg.wait_finished(Duration::from_secs(10)),
+        "no field within 10 s"
+    );
+    assert_eq!(
+        bg.step(&mut nav, first, &map, &goal, agent).unwrap(),
+        FieldFor::ThisGoal
+    );
+    assert_eq!(nav.field_key(), Some(first.key));
     let v = nav.pursue(0, true, &goal, agent.0, agent.1, agent.2, &lim);
     assert!(v.vx > 0.0 && !v.blocked, "{v:?}");
 
