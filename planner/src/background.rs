@@ -1,8 +1,8 @@
 //! Real-time re-planning off the control tick, in the "anytime" shape: a tick that needs a new
-//! field (a new map or goal) hands the re-plan to the thread and waits a few milliseconds for
-//! it, so a cheap one is answered at once; a long one is left running and the tick answers
-//! with what it has: the field of the same goal from an older map, the previous point along a
-//! flight, or, for a goal with no field yet, standing still. The loop sleeps on the re-plan in
+//! field (a new map or goal) hands the re-plan to the thread, waits for it at most
+//! `planner.replan_wait_ms` (default none), and answers with what it has: the field of the
+//! same goal from an older map, the previous point along a flight, or, for a goal with no
+//! field yet, standing still. The loop sleeps on the re-plan in
 //! flight (no newer map can be handed over meanwhile) and ticks as soon as it is done, when
 //! the field is installed.
 

@@ -325,11 +325,11 @@ fn realtime(
     let mut prof = Profiler::new("planner", &cfg.profile);
     let sp_tick = prof.span(
         "tick",
-        "one control tick: read inputs, plan (with any re-plan), publish nav/cmd",
+        "one control tick: read inputs, pursue (re-plans inside it only without the re-plan thread), publish nav/cmd",
     );
     let sp_replan = prof.span(
         "replan",
-        "traversible grid (inflation, marks) + FMM solve, once per new map or goal",
+        "traversible grid (inflation, marks) + FMM solve, once per new map or goal (on the re-plan thread by default)",
     );
     let sp_fmm = prof.span("fmm", "fast marching solve of the goal distance field");
     let sp_late = prof.span(
