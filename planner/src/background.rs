@@ -1,8 +1,7 @@
 //! Real-time re-planning off the control tick, in the "anytime" shape: a tick that needs a new
-//! field (a new map or goal) hands the re-plan to the thread, waits for it at most
-//! `planner.replan_wait_ms` (default none), and answers with what it has: the field of the
-//! same goal from an older map, the previous point along a flight, or, for a goal with no
-//! field yet, standing still. The loop sleeps on the re-plan in
+//! field (a new map or goal) hands the re-plan to the thread and answers at once with what it
+//! has: the field of the same goal from an older map, the field of the previous point along a
+//! flight, or, for a goal with no field yet, standing still. The loop sleeps on the re-plan in
 //! flight (no newer map can be handed over meanwhile) and ticks as soon as it is done, when
 //! the field is installed.
 
@@ -16,7 +15,8 @@ use crate::replan_thread::{Built, JobTag, ReplanThread, ThreadGone};
 pub enum FieldFor {
     /// Built for this goal (from this map or an older one).
     ThisGoal,
-    /// Built for an earlier point along the same flight: walked on, as the points are.
+    /// Built for the point just before this one along the same flight: walked on, as the
+    /// points are.
     EarlierPoint,
     /// Nothing to pursue yet.
     Nothing,
@@ -24,33 +24,26 @@ pub enum FieldFor {
 
 pub struct BackgroundPlanner {
     thread: ReplanThread,
-    wait: Duration,
     /// What the navigator's field was built for, if it can be pursued.
     front: Option<JobTag>,
     /// A field that came in while the loop slept, installed by the next step.
     finished: Option<Built>,
-    /// The thread was found gone while the loop slept: the next step says so.
-    gone: bool,
-    /// Re-plans handed over, and those not done within the tick's wait.
+    /// Re-plans handed over.
     pub submitted: u64,
-    pub deferred: u64,
 }
 
 impl BackgroundPlanner {
-    pub fn spawn(params: NavParams, wait: Duration) -> std::io::Result<Self> {
+    pub fn spawn(params: NavParams) -> std::io::Result<Self> {
         Ok(Self {
             thread: ReplanThread::spawn(params)?,
-            wait,
             front: None,
             finished: None,
-            gone: false,
             submitted: 0,
-            deferred: 0,
         })
     }
 
     /// Install a finished field; if the navigator's field is not for `tag.key` and no re-plan
-    /// is in flight, hand one over and wait up to the configured time for it.
+    /// is in flight, hand one over. Never waits.
     pub fn step(
         &mut self,
         nav: &mut Navigator,
@@ -59,23 +52,17 @@ impl BackgroundPlanner {
         goal: &GoalSpec,
         agent: (f32, f32, f32),
     ) -> Result<FieldFor, ThreadGone> {
-        if self.gone {
-            return Err(ThreadGone);
-        }
-        if let Some(built) = self.finished.take() {
-            self.install(nav, built);
-        }
-        if let Some(built) = self.thread.try_take()? {
+        let done = match self.finished.take() {
+            Some(built) => Some(built),
+            None => self.thread.try_take()?,
+        };
+        if let Some(built) = done {
             self.install(nav, built);
         }
         if nav.field_key() != Some(tag.key) && !self.thread.busy() {
             let marks = nav.marks_of(map.floor);
             if self.thread.submit(tag, map, goal, agent, marks)? {
                 self.submitted += 1;
-                match self.thread.wait(self.wait)? {
-                    Some(built) => self.install(nav, built),
-                    None => self.deferred += 1,
-                }
             }
         }
         Ok(self.field_for(&tag, goal))
@@ -88,18 +75,14 @@ impl BackgroundPlanner {
 
     /// Sleep until the re-plan in flight is done, at most `timeout`; true when it is (the
     /// loop then ticks at once, as for a new map, and the step installs it).
-    pub fn wait_finished(&mut self, timeout: Duration) -> bool {
-        match self.thread.wait(timeout) {
-            Ok(Some(built)) => {
+    pub fn wait_finished(&mut self, timeout: Duration) -> Result<bool, ThreadGone> {
+        Ok(match self.thread.wait(timeout)? {
+            Some(built) => {
                 self.finished = Some(built);
                 true
             }
-            Ok(None) => false,
-            Err(ThreadGone) => {
-                self.gone = true;
-                true
-            }
-        }
+            None => false,
+        })
     }
 
     fn install(&mut self, nav: &mut Navigator, built: Built) {
@@ -109,16 +92,26 @@ impl BackgroundPlanner {
         self.front = built.ok.then_some(tag);
     }
 
-    /// Whether the field in hand serves the goal of `tag`.
+    /// Whether the field in hand serves the goal of `tag`: only a field of the same episode
+    /// and floor does, and of another goal only the point just before along a flight.
     pub fn field_for(&self, tag: &JobTag, goal: &GoalSpec) -> FieldFor {
-        match self.front {
-            Some(f) if f.goal == tag.goal => FieldFor::ThisGoal,
-            Some(f) if goal.pass_through && f.goal_kind == tag.goal_kind => FieldFor::EarlierPoint,
-            _ => FieldFor::Nothing,
+        let Some(f) = self
+            .front
+            .filter(|f| f.episode == tag.episode && f.floor == tag.floor)
+        else {
+            return FieldFor::Nothing;
+        };
+        if f.goal == tag.goal {
+            FieldFor::ThisGoal
+        } else if goal.pass_through && f.goal_kind() == tag.goal_kind() && f.goal + 256 == tag.goal
+        {
+            FieldFor::EarlierPoint
+        } else {
+            FieldFor::Nothing
         }
     }
 
-    /// The map the field in hand was built from (its sequence number and frame stamps).
+    /// What the field in hand was built from (its map's sequence number and frame stamps).
     pub fn front(&self) -> Option<JobTag> {
         self.front
     }

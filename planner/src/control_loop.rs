@@ -5,8 +5,9 @@
 //! starts a tick at once (the wait for the next tick listens on map/semantic), so a map is
 //! answered within its planning time rather than up to a period later; the next fixed-rate tick
 //! then follows one period after that, so commands never go out less often than `rate_hz`.
-//! Re-plans run on their own thread (`background`, `planner.replan_in_thread`): the tick waits a
-//! few ms for one and otherwise pursues the field in hand. Planning inside the tick instead, it
+//! Re-plans run on their own thread (`background`, `planner.replan_in_thread`): the tick hands
+//! one over and answers at once with the field in hand, and the loop ticks again as soon as
+//! the new field is done. Planning inside the tick instead, it
 //! sends its last motion command again, re-stamped, before a re-plan (`keepalive`), so a
 //! re-plan longer than a period does not leave the driver without a valid command.
 //! Lockstep: one discrete action per camera frame,
@@ -66,6 +67,13 @@ pub fn direct_action(x: f32, y: f32, yaw: f32, gx: f32, gy: f32) -> Action {
     } else {
         Action::MoveForward
     }
+}
+
+/// Whether a command from map `seq` is the first from it: maps are answered in order, and a
+/// field can be older than the newest map already answered by a stand or a look-around (its
+/// map is not timed twice). A sequence far below the last means the mapper restarted.
+fn newer_map(seq: u64, answered: u64) -> bool {
+    seq > answered || seq + 100 < answered
 }
 
 /// Yaw rate of the real-time look-around turn when the decider has no goal (rad/s).
@@ -314,8 +322,7 @@ fn realtime(
         .planner
         .replan_in_thread
         .then(|| {
-            let wait = Duration::from_secs_f32(cfg.planner.replan_wait_ms / 1000.0);
-            BackgroundPlanner::spawn(nav.params, wait)
+            BackgroundPlanner::spawn(nav.params)
                 .map_err(|e| tracing::warn!(error = %e, "no re-plan thread: re-planning inside the tick"))
                 .ok()
         })
@@ -373,11 +380,18 @@ fn realtime(
             // A re-plan in flight: no newer map can be handed over until it is done, so sleep
             // on it instead and answer with its field at once.
             if let Some(b) = background.as_mut().filter(|b| b.busy()) {
-                if b.wait_finished(Duration::from_nanos(next - now)) {
-                    field_done = true;
-                    break;
+                match b.wait_finished(Duration::from_nanos(next - now)) {
+                    Ok(true) => {
+                        field_done = true;
+                        break;
+                    }
+                    Ok(false) => continue,
+                    Err(e) => {
+                        tracing::error!(error = %e, "re-planning inside the tick from now on");
+                        background = None;
+                        continue;
+                    }
                 }
-                continue;
             }
             let Some(w) = &map_waker else {
                 std::thread::sleep(Duration::from_nanos(next - now));
@@ -453,8 +467,9 @@ fn realtime(
                 let agent = (m.header.agent_x, m.header.agent_y, m.header.agent_yaw);
                 let tag = JobTag {
                     key,
-                    goal: (u64::from(g.epoch) << 8) | u64::from(g.kind),
-                    goal_kind: g.kind,
+                    goal: JobTag::goal_of(g.epoch, g.kind),
+                    episode: m.header.episode.episode_id,
+                    floor: m.header.floor,
                     marks_version: nav.marks_version(),
                     map_seq: m.header.seq,
                     frame_stamp_ns: m.header.frame_stamp_ns,
@@ -475,7 +490,9 @@ fn realtime(
                 let v = match field_for {
                     Some(FieldFor::Nothing) => {
                         // The first field for this goal is still being built: stand still.
+                        // That answers no map, so the field's first command is timed instead.
                         held += 1;
+                        cmd_map = None;
                         VelocityCommand::default()
                     }
                     Some(_) => {
@@ -568,7 +585,7 @@ fn realtime(
             prof.record(sp_gap, sent - last_sent);
         }
         last_sent = sent;
-        if let Some(m) = cmd_map.filter(|m| m.map_seq != answered_map) {
+        if let Some(m) = cmd_map.filter(|m| newer_map(m.map_seq, answered_map)) {
             answered_map = m.map_seq;
             if m.frame_stamp_ns != 0 {
                 prof.record(sp_f2c, sent.saturating_sub(m.frame_stamp_ns));
@@ -596,7 +613,7 @@ fn realtime(
             tracing::info!(ticks = seq, deadline_misses = misses, latency = ?hist.summary(), "planner");
         }
     }
-    tracing::info!(ticks = seq, deadline_misses = misses, map_wakeups, field_wakeups, stand_no_map = why_stand[0], stand_no_goal = why_stand[1], stand_no_link = why_stand[2], looked_around, renewed, held, replans_in_thread = background.as_ref().map_or(0, |b| b.submitted), replans_deferred = background.as_ref().map_or(0, |b| b.deferred), stuck = nav.stuck_detections(), latency = ?hist.summary(), profile = %prof.log_line(), "planner stopping");
+    tracing::info!(ticks = seq, deadline_misses = misses, map_wakeups, field_wakeups, stand_no_map = why_stand[0], stand_no_goal = why_stand[1], stand_no_link = why_stand[2], looked_around, renewed, held, replans_in_thread = background.as_ref().map_or(0, |b| b.submitted), stuck = nav.stuck_detections(), latency = ?hist.summary(), profile = %prof.log_line(), "planner stopping");
     Ok(())
 }
 

@@ -100,6 +100,8 @@ impl PlannedField {
         agent: Pose2,
     ) -> bool {
         let start = std::time::Instant::now();
+        // A build that fails early reports no timing, not the last one of this buffer.
+        self.replan_times = None;
         self.geometry = FieldGeometry::of(map);
         self.approaching = None;
         let n = map.rows * map.cols;

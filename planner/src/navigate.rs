@@ -448,3 +448,33 @@ impl Navigator {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_field_built_from_older_marks_is_installed_as_stale() {
+        let mut nav = Navigator::new(NavParams::default());
+        let before = nav.marks_version();
+        let _ = nav.install_field(PlannedField::default(), 7, before);
+        assert_eq!(nav.field_key(), Some(7));
+        // A mark made while a re-plan ran (as the stuck monitor and collisions make them).
+        let geo = FieldGeometry {
+            rows: 2,
+            cols: 2,
+            resolution_m: 0.05,
+            ..FieldGeometry::default()
+        };
+        nav.remember_marks(&geo, &[0, 1, 0, 0]);
+        assert_ne!(nav.marks_version(), before);
+        let _ = nav.install_field(PlannedField::default(), 8, before);
+        assert_eq!(
+            nav.field_key(),
+            None,
+            "built before the mark: to be built again"
+        );
+        let _ = nav.install_field(PlannedField::default(), 9, nav.marks_version());
+        assert_eq!(nav.field_key(), Some(9));
+    }
+}

@@ -17,15 +17,27 @@ use crate::navigate::{GoalSpec, MapView, NavParams};
 pub struct JobTag {
     /// The navigator's field key (map and goal).
     pub key: u64,
-    /// The goal alone (epoch and kind).
+    /// The goal alone: its epoch (which the decider bumps when the goal moves) times 256
+    /// plus its kind.
     pub goal: u64,
-    pub goal_kind: u8,
+    pub episode: u32,
+    pub floor: i32,
     /// The navigator's collision marks version the job was given.
     pub marks_version: u64,
     /// The map's sequence number and stamps, for the profile's frame-to-command spans.
     pub map_seq: u64,
     pub frame_stamp_ns: u64,
     pub frame_received_ns: u64,
+}
+
+impl JobTag {
+    pub fn goal_of(epoch: u32, kind: u8) -> u64 {
+        (u64::from(epoch) << 8) | u64::from(kind)
+    }
+
+    pub fn goal_kind(&self) -> u8 {
+        (self.goal & 0xff) as u8
+    }
 }
 
 /// A map window copied out of shared memory.

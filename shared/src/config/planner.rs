@@ -17,11 +17,6 @@ pub struct PlannerConfig {
     /// re-plan longer than a period does not hold up the command. Off = inside the tick, with
     /// the last command sent again before each re-plan to cover it.
     pub replan_in_thread: bool,
-    /// ... and the tick that hands a re-plan over waits this long for it before it answers
-    /// with the field in hand. 0 (the default) answers at once: the loop then sleeps on the
-    /// re-plan and ticks again the moment it is done, so the new field goes out as early
-    /// either way, and a wait only lengthens the tick (and the gap to the next command).
-    pub replan_wait_ms: f32,
     /// How long a command stays valid (the driver's deadman uses it).
     pub cmd_valid_ms: u64,
     /// Maps or poses older than this are stale: stand still.
@@ -84,7 +79,6 @@ impl Default for PlannerConfig {
             rate_hz: 50.0,
             wake_on_map: true,
             replan_in_thread: true,
-            replan_wait_ms: 0.0,
             cmd_valid_ms: 40,
             stale_ms: 1000,
             robot_radius_m: 0.18,
@@ -117,15 +111,6 @@ impl PlannerConfig {
             p.add(
                 "planner.cmd_valid_ms",
                 "must be at least 1.5 periods of planner.rate_hz",
-            );
-        }
-        if self.rate_hz > 0.0
-            && !(self.replan_wait_ms >= 0.0 && self.replan_wait_ms < 800.0 / self.rate_hz)
-        {
-            // Waiting longer would leave too little of the period to publish in.
-            p.add(
-                "planner.replan_wait_ms",
-                "must be >= 0 and under 0.8 periods of planner.rate_hz",
             );
         }
         if self.stale_ms < 50 {
