@@ -281,8 +281,7 @@ impl Navigator {
         if self.field_key != Some(key) {
             self.field_key = None;
             let pose = Self::pose_in(map, x, y, yaw);
-            let marks = self.marks.get(&map.floor);
-            if !self.field.prepare(&self.params, marks, map, goal, pose) {
+            if !self.prepare(map, goal, pose) {
                 return VelocityCommand {
                     blocked: true,
                     ..VelocityCommand::default()
