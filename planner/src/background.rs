@@ -42,7 +42,7 @@ impl BackgroundPlanner {
         })
     }
 
-    /// Install a finished field; if the navigator's field is not for `tag.key` and no re-plan
+    /// Install a finished field; if the navigator's field is not for `tag.key()` and no re-plan
     /// is in flight, hand one over. Never waits.
     pub fn step(
         &mut self,
@@ -59,7 +59,7 @@ impl BackgroundPlanner {
         if let Some(built) = done {
             self.install(nav, built);
         }
-        if nav.field_key() != Some(tag.key) && !self.thread.busy() {
+        if nav.field_key() != Some(tag.key()) && !self.thread.busy() {
             let marks = nav.marks_of(map.floor);
             if self.thread.submit(tag, map, goal, agent, marks)? {
                 self.submitted += 1;
@@ -87,7 +87,7 @@ impl BackgroundPlanner {
 
     fn install(&mut self, nav: &mut Navigator, built: Built) {
         let tag = built.tag;
-        let old = nav.install_field(built.field, tag.key, tag.marks_version);
+        let old = nav.install_field(built.field, tag.key(), tag.marks_version);
         self.thread.give_back(old);
         self.front = built.ok.then_some(tag);
     }

@@ -463,10 +463,8 @@ fn realtime(
                     nav.new_goal();
                 }
                 let walking = state.is_some_and(|s| s.mode == MODE_WALK);
-                let key = m.header.seq ^ (u64::from(g.epoch) << 40) ^ (u64::from(g.kind) << 56);
                 let agent = (m.header.agent_x, m.header.agent_y, m.header.agent_yaw);
                 let tag = JobTag {
-                    key,
                     goal: JobTag::goal_of(g.epoch, g.kind),
                     episode: m.header.episode.episode_id,
                     floor: m.header.floor,
@@ -475,6 +473,7 @@ fn realtime(
                     frame_stamp_ns: m.header.frame_stamp_ns,
                     frame_received_ns: m.header.frame_received_ns,
                 };
+                let key = tag.key();
                 let field_for = match background
                     .as_mut()
                     .map(|b| b.step(nav, tag, &view(m, g.kind), &spec, agent))

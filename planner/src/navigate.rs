@@ -200,15 +200,6 @@ impl Navigator {
         &self.field.trav
     }
 
-    fn pose_in(map: &MapView, x: f32, y: f32, yaw: f32) -> Pose2 {
-        let (cx, cy) = map.to_cells(x, y);
-        Pose2 {
-            x: cx,
-            y: cy,
-            heading: yaw,
-        }
-    }
-
     /// One lockstep step: the Habitat action for the agent at world (x, y, yaw).
     pub fn plan_discrete(
         &mut self,
@@ -218,11 +209,11 @@ impl Navigator {
         y: f32,
         yaw: f32,
     ) -> DiscreteOutcome {
-        let pose = Self::pose_in(map, x, y, yaw);
+        let pose = FieldGeometry::of(map).pose(x, y, yaw);
         let mut collided = false;
         if let Some((Action::MoveForward, px, py, floor)) = self.last {
             if floor == map.floor {
-                let prev = Self::pose_in(map, px, py, yaw);
+                let prev = FieldGeometry::of(map).pose(px, py, yaw);
                 let mut grid = std::mem::take(&mut self.mark_scratch);
                 grid.clear();
                 grid.resize(map.rows * map.cols, 0);
@@ -280,7 +271,7 @@ impl Navigator {
     ) -> VelocityCommand {
         if self.field_key != Some(key) {
             self.field_key = None;
-            let pose = Self::pose_in(map, x, y, yaw);
+            let pose = FieldGeometry::of(map).pose(x, y, yaw);
             if !self.prepare(map, goal, pose) {
                 return VelocityCommand {
                     blocked: true,

@@ -15,8 +15,6 @@ use crate::navigate::{GoalSpec, MapView, NavParams};
 /// What a job was built for, carried through unchanged for the control loop.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct JobTag {
-    /// The navigator's field key (map and goal).
-    pub key: u64,
     /// The goal alone: its epoch (which the decider bumps when the goal moves) times 256
     /// plus its kind.
     pub goal: u64,
@@ -37,6 +35,11 @@ impl JobTag {
 
     pub fn goal_kind(&self) -> u8 {
         (self.goal & 0xff) as u8
+    }
+
+    /// The navigator's field key: which map and which goal the field is for.
+    pub fn key(&self) -> u64 {
+        self.map_seq ^ ((self.goal >> 8) << 40) ^ (u64::from(self.goal_kind()) << 56)
     }
 }
 
@@ -134,7 +137,7 @@ impl ReplanThread {
             .name("planner-replan".into())
             .spawn(move || {
                 while let Ok(mut job) = inbox.recv() {
-                    let _span = tracing::debug_span!("replan_job", key = job.tag.key).entered();
+                    let _span = tracing::debug_span!("replan_job", key = job.tag.key()).entered();
                     let (x, y, yaw) = job.agent;
                     let pose = job.map.geometry.pose(x, y, yaw);
                     let ok = job.field.prepare(

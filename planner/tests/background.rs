@@ -17,7 +17,6 @@ const KIND_TRAVERSE: u8 = 3;
 
 fn tag(map_seq: u64, epoch: u32, kind: u8, nav: &Navigator) -> JobTag {
     JobTag {
-        key: map_seq ^ (u64::from(epoch) << 40) ^ (u64::from(kind) << 56),
         goal: JobTag::goal_of(epoch, kind),
         marks_version: nav.marks_version(),
         map_seq,
@@ -38,7 +37,7 @@ fn settle(
     let deadline = Instant::now() + Duration::from_secs(10);
     loop {
         let got = bg.step(nav, t, map, goal, agent).unwrap();
-        if !bg.busy() && nav.field_key() == Some(t.key) {
+        if !bg.busy() && nav.field_key() == Some(t.key()) {
             return got;
         }
         assert!(Instant::now() < deadline, "no field within 10 s");
@@ -110,7 +109,7 @@ fn a_replan_in_flight_leaves_the_tick_the_field_in_hand() {
         bg.step(&mut nav, first, &map, &goal, agent).unwrap(),
         FieldFor::ThisGoal
     );
-    assert_eq!(nav.field_key(), Some(first.key));
+    assert_eq!(nav.field_key(), Some(first.key()));
     let v = nav.pursue(0, true, &goal, agent.0, agent.1, agent.2, &lim);
     assert!(v.vx > 0.0 && !v.blocked, "{v:?}");
 
@@ -123,7 +122,7 @@ fn a_replan_in_flight_leaves_the_tick_the_field_in_hand() {
     assert!(bg.busy());
     assert_eq!(
         nav.field_key(),
-        Some(first.key),
+        Some(first.key()),
         "still the first map's field"
     );
     assert_eq!(bg.front().map(|f| f.map_seq), Some(1));
