@@ -89,6 +89,12 @@ impl PlannedField {
         self.geometry
     }
 
+    /// Distance to the goal (cells) of cell (r, c) in the last field built; +inf where the
+    /// field did not reach (unreachable, beyond the agent's cell, off the grid).
+    pub fn distance(&self, r: isize, c: isize) -> f32 {
+        self.fmm.distance(r, c)
+    }
+
     /// Builds traversible + goal field for the agent at `agent` (cells of `map`), with this
     /// floor's collision `marks`. Returns false if the goal or agent is off the map.
     pub fn prepare(
