@@ -2,7 +2,7 @@
 //! goal cells, fast marching; for a goal cut off from the agent, the fallback to the reachable
 //! cell nearest to it), per scenario, as the real-time loop's re-plan thread runs it.
 //!
-//! cargo run --release -p mfnp-planner --bin replan_bench -- [--runs N]
+//! cargo run --release -p mfnp-planner --bin replan_bench -- [--runs N] [--scenario NAME]
 //!
 //! Prints one row per scenario: median, p90 and max in ms, and the cells the field reached.
 //! Compare builds A/B in one shell (the machine is shared): the figures are only comparable
@@ -103,33 +103,50 @@ fn scenarios() -> Vec<Scenario> {
     ]
 }
 
-fn parse_runs() -> Result<usize, String> {
+struct Args {
+    runs: usize,
+    /// Only this scenario (for an instruction count under valgrind, one at a time).
+    scenario: Option<String>,
+}
+
+fn parse() -> Result<Args, String> {
     let mut runs = 41;
+    let mut scenario = None;
     let mut it = std::env::args().skip(1);
     while let Some(k) = it.next() {
         let v = it.next().ok_or(format!("{k} needs a value"))?;
         match k.as_str() {
             "--runs" => runs = v.parse().map_err(|_| format!("bad --runs {v}"))?,
+            "--scenario" => scenario = Some(v),
             _ => return Err(format!("unknown argument {k}")),
         }
     }
     if runs == 0 {
         return Err("--runs must be at least 1".into());
     }
-    Ok(runs)
+    Ok(Args { runs, scenario })
 }
 
 fn main() -> ExitCode {
-    let runs = match parse_runs() {
-        Ok(r) => r,
+    let args = match parse() {
+        Ok(a) => a,
         Err(e) => {
             eprintln!("replan_bench: {e}");
             return ExitCode::from(2);
         }
     };
+    let runs = args.runs;
+    let chosen: Vec<Scenario> = scenarios()
+        .into_iter()
+        .filter(|s| args.scenario.as_deref().is_none_or(|n| n == s.name))
+        .collect();
+    if chosen.is_empty() {
+        eprintln!("replan_bench: no scenario {:?}", args.scenario);
+        return ExitCode::from(2);
+    }
     let params = NavParams::default();
     println!("scenario         runs | median ms   p90 ms   max ms | reached cells  distance sum");
-    for s in scenarios() {
+    for s in chosen {
         let map = MapView {
             obstacle: &s.obstacle,
             avoid: None,
