@@ -11,6 +11,7 @@ use crate::inflate::{build_traversible, Inflater};
 use crate::local_policy::Pose2;
 use crate::navigate::{GoalSpec, MapView, NavParams, ReplanTimes};
 use crate::pocket::PocketProbe;
+use crate::reach::{Flood, Reach};
 use crate::sight::Sight;
 
 /// A blocked entrance keeps this far from the agent: a forward step and a cell.
@@ -77,6 +78,7 @@ pub struct PlannedField {
     pub(crate) window_marks: Vec<u8>,
     pocket: PocketProbe,
     pub(crate) fmm: FastMarcher,
+    reach: Reach,
     pub(crate) replan_times: Option<ReplanTimes>,
     /// The goal was unreachable from the agent: the field leads to the reachable cell nearest
     /// to it instead, where the agent must not STOP unless that cell is near the goal. Holds
@@ -185,21 +187,26 @@ impl PlannedField {
         };
         let fmm_start = std::time::Instant::now();
         let _span = tracing::debug_span!("fmm", rows = map.rows, cols = map.cols).entered();
-        let ok = self
-            .fmm
-            .solve(
-                &self.trav,
-                map.rows,
-                map.cols,
-                Sources::Mask(&self.goal_mask),
-                &opts,
-            )
-            .is_ok();
-        if let (true, true, Some((r, c))) = (ok, goal.approach_if_cut_off, opts.stop_at) {
-            if !self.fmm.distance(r as isize, c as isize).is_finite() {
-                self.approach_nearest_reachable(params, map, goal, (r, c), &opts);
-            }
-        }
+        // A solve from a goal cut off from the agent marches the goal's whole side of the map
+        // before it can tell, and the fallback needs the agent's side besides: a flood from
+        // the agent answers both first, for a fraction of a solve (`reach`).
+        let cut_off = match (goal.approach_if_cut_off, opts.stop_at) {
+            (true, Some(rc)) => self.cut_off(map, rc),
+            _ => false,
+        };
+        let ok = if cut_off && self.approach_nearest_reachable(params, map, goal, &opts) {
+            true
+        } else {
+            self.fmm
+                .solve(
+                    &self.trav,
+                    map.rows,
+                    map.cols,
+                    Sources::Mask(&self.goal_mask),
+                    &opts,
+                )
+                .is_ok()
+        };
         self.replan_times = Some(ReplanTimes {
             total_ns: start.elapsed().as_nanos() as u64,
             fmm_ns: fmm_start.elapsed().as_nanos() as u64,
@@ -207,37 +214,37 @@ impl PlannedField {
         ok
     }
 
+    /// Whether a solve from the goal cells would leave the agent's cell `agent` unreached: no
+    /// path of traversible cells joins them. Leaves the agent's side of the map in `reach`
+    /// when it is cut off.
+    fn cut_off(&mut self, map: &MapView, agent: (usize, usize)) -> bool {
+        if self.goal_mask.iter().fold(0u8, |a, &g| a | g) == 0 {
+            // No goal cell: the solve reports that itself.
+            return false;
+        }
+        let flood = self
+            .reach
+            .flood(&self.trav, map.rows, map.cols, agent, Some(&self.goal_mask));
+        flood == Flood::Exhausted
+    }
+
     /// The goal is cut off from the agent (an object behind furniture that closed the way, a
     /// mis-mapped wall): heads for the cell the agent can reach that is nearest to the goal, so
-    /// it moves and looks again instead of turning on the spot until the episode ends.
+    /// it moves and looks again instead of turning on the spot until the episode ends. The
+    /// agent's side of the map is in `reach` (`cut_off`). False when there is no such cell.
     fn approach_nearest_reachable(
         &mut self,
         params: &NavParams,
         map: &MapView,
         goal: &GoalSpec,
-        agent: (usize, usize),
         opts: &SolveOptions,
-    ) {
-        let from_agent = SolveOptions {
-            stop_at: None,
-            ..*opts
-        };
-        if self
-            .fmm
-            .solve(
-                &self.trav,
-                map.rows,
-                map.cols,
-                Sources::Cells(&[agent]),
-                &from_agent,
-            )
-            .is_err()
-        {
-            return;
-        }
+    ) -> bool {
         let sight = Self::sight(params, map);
-        let Some((d2, r, c)) = nearest_reached(&self.fmm, map, goal, sight.as_ref()) else {
-            return;
+        let reach = &self.reach;
+        let Some((d2, r, c)) =
+            nearest_reached(|r, c| reach.reached(r, c), map, goal, sight.as_ref())
+        else {
+            return false;
         };
         self.goal_mask.fill(0);
         self.goal_mask[r * map.cols + c] = 1;
@@ -248,13 +255,15 @@ impl PlannedField {
             off_m = d2.sqrt() * map.resolution_m,
             "goal unreachable; heading for the nearest reachable cell"
         );
-        let _ = self.fmm.solve(
-            &self.trav,
-            map.rows,
-            map.cols,
-            Sources::Mask(&self.goal_mask),
-            opts,
-        );
+        self.fmm
+            .solve(
+                &self.trav,
+                map.rows,
+                map.cols,
+                Sources::Mask(&self.goal_mask),
+                opts,
+            )
+            .is_ok()
     }
 
     /// What hides an object goal on this map, if the sight test is on and the map can tell.

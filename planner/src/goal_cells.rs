@@ -1,7 +1,6 @@
 //! Where a goal lies on the grid: the source cells of the planner's distance field, and the
 //! stand-ins when the goal cannot be reached as given.
 
-use crate::fmm::FastMarcher;
 use crate::navigate::{GoalSpec, MapView};
 use crate::sight::Sight;
 
@@ -57,11 +56,11 @@ pub(crate) fn lay_goal(
     true
 }
 
-/// The cell the current field reaches (a finite distance) that is nearest to the goal point, with
-/// its squared distance in cells; `None` when the field reaches nothing. With `sight`, the
+/// The cell that `reached` holds for (the agent's side of the map) that is nearest to the goal
+/// point, with its squared distance in cells; `None` when there is none. With `sight`, the
 /// nearest one the goal is in sight from, where there is one within [`SIGHT_REACH_M`].
 pub(crate) fn nearest_reached(
-    fmm: &FastMarcher,
+    reached: impl Fn(usize, usize) -> bool,
     map: &MapView,
     goal: &GoalSpec,
     sight: Option<&Sight>,
@@ -74,7 +73,7 @@ pub(crate) fn nearest_reached(
     let mut best_seen: Option<(f32, usize, usize)> = None;
     for r in 0..map.rows {
         for c in 0..map.cols {
-            if !fmm.distance(r as isize, c as isize).is_finite() {
+            if !reached(r, c) {
                 continue;
             }
             let (dx, dy) = (c as f32 + 0.5 - gx, r as f32 + 0.5 - gy);

@@ -4,6 +4,7 @@
 use super::bucket_queue::BucketQueue;
 use super::stencil::{first_reach, frozen_value, is_frozen, update, INF};
 use super::{FmmError, Order, SolveOptions, SolveStats, Sources};
+use crate::mask_scan::for_each_set;
 
 /// Two pad cells on each side: the second-order stencil of an interior cell reads two cells
 /// away, and pad cells are never solved (they read as blocked).
@@ -115,12 +116,10 @@ impl FastMarcher {
                         got: mask.len(),
                     });
                 }
-                for (i, &v) in mask.iter().enumerate() {
-                    if v > 0 {
-                        self.seed(i / cols, i % cols);
-                        seeded += 1;
-                    }
-                }
+                for_each_set(mask, |i| {
+                    self.seed(i / cols, i % cols);
+                    seeded += 1;
+                });
             }
             Sources::Cells(cells) => {
                 for &(r, c) in cells {
@@ -269,10 +268,9 @@ impl FastMarcher {
         }
         // Cells left in the band by an early stop are not final: report them unreachable.
         if stats.hit_limit || stats.reached_target {
+            // A select, not a branch, so the pass over the whole grid runs in vector lanes.
             for x in &mut self.d {
-                if x.is_sign_negative() {
-                    *x = -INF;
-                }
+                *x = if x.is_sign_negative() { -INF } else { *x };
             }
         }
         stats.pushes = pushes;
