@@ -1,17 +1,20 @@
 //! Disk dilation of u8 masks (obstacle inflation by the robot radius, goal inflation) and the
 //! traversible map the planner marches on.
 //!
-//! Row-run method: one pass per row gives every cell its horizontal distance to the nearest
-//! set cell; a cell is inside the dilation iff some row offset dr within the radius has that
-//! distance <= floor(sqrt(r^2 - dr^2)). Cost O(cells * (2r + 1)) compares in straight loops,
-//! independent of how many cells are set. Disk = {dr^2 + dc^2 <= r^2}, as skimage `disk(r)`.
+//! Column-run method: two passes down and up the rows give every cell its vertical distance to
+//! the nearest set cell; a cell is inside the dilation iff some column offset dc within the
+//! radius has that distance <= floor(sqrt(r^2 - dc^2)). Every pass runs along whole rows with
+//! no dependency between neighbouring cells, so each one is a straight loop the compiler
+//! vectorises (the row-run form, with the distance carried along the row from cell to cell,
+//! cost a re-plan about 5 M instructions of its 19 M). O(cells * (2r + 1)) compares, independent
+//! of how many cells are set. Disk = {dr^2 + dc^2 <= r^2}, as skimage `disk(r)`.
 
 use crate::grid::{check_len, SizeError};
 
 /// Reusable scratch for dilation.
 #[derive(Debug, Default, Clone)]
 pub struct Inflater {
-    hdist: Vec<u16>,
+    vdist: Vec<u16>,
 }
 
 impl Inflater {
@@ -31,43 +34,47 @@ impl Inflater {
     ) -> Result<(), SizeError> {
         check_len(rows, cols, &[mask.len(), out.len()])?;
         let far = u16::MAX;
-        self.hdist.clear();
-        self.hdist.resize(rows * cols, far);
-        for r in 0..rows {
+        let n = rows * cols;
+        self.vdist.clear();
+        self.vdist.resize(n, far);
+        out.fill(0);
+        if n == 0 {
+            return Ok(());
+        }
+        let v = &mut self.vdist;
+        for (d, &m) in v[..cols].iter_mut().zip(&mask[..cols]) {
+            *d = if m > threshold { 0 } else { far };
+        }
+        for r in 1..rows {
+            let (above, rest) = v[(r - 1) * cols..].split_at_mut(cols);
             let m = &mask[r * cols..(r + 1) * cols];
-            let h = &mut self.hdist[r * cols..(r + 1) * cols];
-            let mut last = far;
-            for c in 0..cols {
-                last = if m[c] > threshold {
-                    0
-                } else {
-                    last.saturating_add(1)
-                };
-                h[c] = last;
+            for ((d, &a), &m) in rest[..cols].iter_mut().zip(above.iter()).zip(m) {
+                // A mask, not a select between widths, so the loop vectorises.
+                let keep = 0u16.wrapping_sub(u16::from(m <= threshold));
+                *d = a.saturating_add(1) & keep;
             }
-            last = far;
-            for c in (0..cols).rev() {
-                last = if m[c] > threshold {
-                    0
-                } else {
-                    last.saturating_add(1)
-                };
-                h[c] = h[c].min(last);
+        }
+        for r in (0..rows - 1).rev() {
+            let (row, below) = v[r * cols..].split_at_mut(cols);
+            for (d, &b) in row.iter_mut().zip(&below[..cols]) {
+                *d = (*d).min(b.saturating_add(1));
             }
         }
         let r2 = (radius * radius) as i64;
-        out.fill(0);
-        let rad = radius as isize;
-        for dr in -rad..=rad {
-            let w = (((r2 - (dr * dr) as i64) as f64).sqrt().floor()) as u16;
-            for r in 0..rows {
-                let sr = r as isize + dr;
-                if sr < 0 || sr >= rows as isize {
-                    continue;
-                }
-                let src = &self.hdist[sr as usize * cols..(sr as usize + 1) * cols];
-                let dst = &mut out[r * cols..(r + 1) * cols];
-                for (o, &h) in dst.iter_mut().zip(src) {
+        let rad = radius.min(cols - 1) as isize;
+        for r in 0..rows {
+            let src = &v[r * cols..(r + 1) * cols];
+            let dst = &mut out[r * cols..(r + 1) * cols];
+            for dc in -rad..=rad {
+                let w = (((r2 - (dc * dc) as i64) as f64).sqrt().floor()) as u16;
+                let k = dc.unsigned_abs();
+                // out[c] |= vdist[c + dc] <= w, over the columns where c + dc is in the row.
+                let (o, h) = if dc >= 0 {
+                    (&mut dst[..cols - k], &src[k..])
+                } else {
+                    (&mut dst[k..], &src[..cols - k])
+                };
+                for (o, &h) in o.iter_mut().zip(h) {
                     *o |= (h <= w) as u8;
                 }
             }
@@ -186,9 +193,24 @@ mod tests {
         }
         let mut inf = Inflater::new();
         let mut out = vec![0u8; rows * cols];
-        for r in [0usize, 1, 2, 3, 5, 10] {
+        for r in [0usize, 1, 2, 3, 5, 10, 45] {
             inf.dilate(&mask, rows, cols, r, 0, &mut out).unwrap();
             assert_eq!(out, naive(&mask, rows, cols, r as isize), "radius {r}");
+        }
+        // A threshold: only cells above it count; one row and one column grids.
+        let graded: Vec<u8> = mask
+            .iter()
+            .enumerate()
+            .map(|(i, &m)| m * (i % 3) as u8)
+            .collect();
+        let above_one: Vec<u8> = graded.iter().map(|&g| u8::from(g > 1)).collect();
+        inf.dilate(&graded, rows, cols, 4, 1, &mut out).unwrap();
+        assert_eq!(out, naive(&above_one, rows, cols, 4));
+        for (r, c) in [(1, cols), (rows, 1)] {
+            let m = &mask[..r * c];
+            let mut o = vec![0u8; r * c];
+            inf.dilate(m, r, c, 3, 0, &mut o).unwrap();
+            assert_eq!(o, naive(m, r, c, 3), "{r}x{c}");
         }
     }
 

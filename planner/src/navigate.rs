@@ -103,7 +103,8 @@ impl Default for NavParams {
 const FORGET_MARKS_RADIUS_M: f32 = 0.6;
 
 /// How long the last re-plan took (for the profiler): building the traversible grid (inflation,
-/// marks) plus the fast marching solve, and the solve alone.
+/// marks) plus the fast marching, and the fast marching alone (with, for a goal that may be
+/// cut off, the flood that tells whether it is, and the fallback's solve).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct ReplanTimes {
     pub total_ns: u64,
