@@ -225,7 +225,8 @@ impl PlannedField {
         let flood = self
             .reach
             .flood(&self.trav, map.rows, map.cols, agent, Some(&self.goal_mask));
-        flood == Flood::Exhausted
+        // The buffers are the map's size by construction; on a mismatch the solve decides.
+        flood == Ok(Flood::Exhausted)
     }
 
     /// The goal is cut off from the agent (an object behind furniture that closed the way, a

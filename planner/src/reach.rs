@@ -3,6 +3,7 @@
 //! solve's cost. The planner asks it whether a goal is cut off from the agent before it
 //! solves, and which cells the agent can reach when it is (`field`).
 
+use crate::grid::{check_len, SizeError};
 use crate::mask_scan::for_each_set;
 
 /// Outcome of a flood.
@@ -43,7 +44,7 @@ impl Reach {
     /// source), it stops at the first cell one step from a source, which is where a solve
     /// from them would reach the start from (a solve seeds a source even when it is blocked,
     /// and never freezes a blocked cell: a blocked start is not reached from any source but
-    /// itself). `start` must lie in the grid, `trav` and `sources` be rows * cols.
+    /// itself). A start outside the grid reaches nothing.
     pub fn flood(
         &mut self,
         trav: &[u8],
@@ -51,14 +52,20 @@ impl Reach {
         cols: usize,
         start: (usize, usize),
         sources: Option<&[u8]>,
-    ) -> Flood {
+    ) -> Result<Flood, SizeError> {
+        check_len(rows, cols, &[trav.len()])?;
+        if let Some(src) = sources {
+            check_len(rows, cols, &[src.len()])?;
+        }
         let n = rows * cols;
-        debug_assert_eq!(trav.len(), n);
         let pw = cols + 2;
         self.rows = rows;
         self.cols = cols;
         self.state.clear();
         self.state.resize((rows + 2) * pw, CLOSED);
+        if start.0 >= rows || start.1 >= cols {
+            return Ok(Flood::Exhausted);
+        }
         for (r, row) in trav.chunks_exact(cols).enumerate() {
             let base = (r + 1) * pw + 1;
             for (s, &t) in self.state[base..base + cols].iter_mut().zip(row) {
@@ -67,9 +74,9 @@ impl Reach {
         }
         let s = start.0 * cols + start.1;
         let ps = self.pad(start.0, start.1);
-        if let Some(src) = sources.filter(|m| m.len() == n) {
+        if let Some(src) = sources {
             if src[s] > 0 {
-                return Flood::Found;
+                return Ok(Flood::Found);
             }
             if trav[s] > 0 {
                 let state = &mut self.state;
@@ -82,7 +89,7 @@ impl Reach {
                     }
                 });
                 if self.state[ps] == TARGET {
-                    return Flood::Found;
+                    return Ok(Flood::Found);
                 }
             }
         }
@@ -96,7 +103,7 @@ impl Reach {
             for q in [p - 1, p + 1, p - pw, p + pw] {
                 let st = self.state[q];
                 if st == TARGET {
-                    return Flood::Found;
+                    return Ok(Flood::Found);
                 }
                 if st == OPEN {
                     self.state[q] = REACHED;
@@ -104,7 +111,7 @@ impl Reach {
                 }
             }
         }
-        Flood::Exhausted
+        Ok(Flood::Exhausted)
     }
 
     /// Whether the last flood reached (r, c).
@@ -153,7 +160,7 @@ mod tests {
             let mut reach = Reach::default();
             assert_eq!(
                 reach.flood(&trav, rows, cols, start, None),
-                Flood::Exhausted
+                Ok(Flood::Exhausted)
             );
             let mut count = 0;
             for r in 0..rows {
@@ -208,10 +215,24 @@ mod tests {
             .unwrap();
             let solved = fmm.distance(start.0 as isize, start.1 as isize).is_finite();
             let flood = reach.flood(&trav, rows, cols, start, Some(&sources));
-            assert_eq!(flood == Flood::Found, solved, "case {k}, start {start:?}");
+            assert_eq!(
+                flood == Ok(Flood::Found),
+                solved,
+                "case {k}, start {start:?}"
+            );
             found += usize::from(solved);
         }
         // Both answers occur.
         assert!(found > 5 && found < 55, "found {found}");
+    }
+
+    #[test]
+    fn bad_sizes_are_errors_and_a_start_off_the_grid_reaches_nothing() {
+        let trav = vec![1u8; 12];
+        let mut reach = Reach::default();
+        assert!(reach.flood(&trav, 3, 5, (0, 0), None).is_err());
+        assert!(reach.flood(&trav, 3, 4, (0, 0), Some(&[0u8; 11])).is_err());
+        assert_eq!(reach.flood(&trav, 3, 4, (3, 0), None), Ok(Flood::Exhausted));
+        assert!((0..3).all(|r| (0..4).all(|c| !reach.reached(r, c))));
     }
 }
