@@ -57,7 +57,6 @@ impl Reach {
         if let Some(src) = sources {
             check_len(rows, cols, &[src.len()])?;
         }
-        let n = rows * cols;
         let pw = cols + 2;
         self.rows = rows;
         self.cols = cols;
