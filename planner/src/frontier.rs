@@ -15,7 +15,9 @@
 use crate::fmm::{FastMarcher, SolveOptions, Sources};
 use crate::grid::{check_len, SizeError};
 use crate::inflate::Inflater;
+use crate::mask_scan::for_each_set;
 use crate::pocket::PocketProbe;
+use crate::reach::{Flood, Reach};
 
 /// Tunables; defaults follow L3MVN where it has a value.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -99,6 +101,7 @@ pub struct FrontierResult {
 pub struct FrontierScratch {
     pub fmm: FastMarcher,
     inflater: Inflater,
+    reach: Reach,
     blocked: Vec<u8>,
     traversible: Vec<u8>,
     /// 1 on frontier cells.
@@ -255,12 +258,41 @@ pub fn frontier_candidates_in(
             s.traversible[r * cols + c] = 1;
         }
     }
+    // Only the frontier cells' distances are read below, so the front can stop once every
+    // frontier cell the agent can reach is final: the unexplored cells past the frontier,
+    // free to the planner, are most of the map. A flood counts those cells first.
+    let reachable = match s.reach.flood(&s.traversible, rows, cols, agent, None) {
+        Ok(Flood::Exhausted) => {
+            let mut k = 0;
+            for_each_set(&s.frontier, |i| {
+                k += usize::from(s.reach.reached(i / cols, i % cols))
+            });
+            Some(k)
+        }
+        _ => None,
+    };
     let opts = SolveOptions::default();
+    let from_agent = Sources::Cells(&[agent]);
     // Inputs were checked above, so the solve cannot fail; treat a failure as "no distances".
-    let solved = s
-        .fmm
-        .solve(&s.traversible, rows, cols, Sources::Cells(&[agent]), &opts)
-        .is_ok();
+    let solved = match reachable {
+        Some(0) => false,
+        Some(k) => s
+            .fmm
+            .solve_until_all(
+                &s.traversible,
+                rows,
+                cols,
+                from_agent,
+                &opts,
+                &s.frontier,
+                k,
+            )
+            .is_ok(),
+        None => s
+            .fmm
+            .solve(&s.traversible, rows, cols, from_agent, &opts)
+            .is_ok(),
+    };
 
     let mut result = FrontierResult {
         frontier_cells,

@@ -256,3 +256,92 @@ fn goal_on_obstacle_still_seeds() {
     assert_eq!(fm.distance(10, 10), 0.0);
     assert!((fm.distance(10, 15) - 5.0).abs() < 1e-4);
 }
+
+/// Waiting only for some cells: their distances are those of a whole solve, bit for bit, and
+/// the march stops well short of the rest of the map; unreachable targets do not hold it up
+/// once the reachable ones are counted.
+#[test]
+fn a_solve_until_its_targets_are_final_gives_them_the_whole_solve_distances() {
+    let (rows, cols) = (120, 140);
+    let mut rng = Lcg(99);
+    let mut free = random_boxes(rows, cols, 40, 3, 14, &mut rng);
+    // A sealed room in a corner: its cells are unreachable targets.
+    for r in 100..119 {
+        for c in 120..139 {
+            let edge = r == 100 || r == 118 || c == 120 || c == 138;
+            free[r * cols + c] = u8::from(!edge);
+        }
+    }
+    let agent = (30, 30);
+    free[agent.0 * cols + agent.1] = 1;
+    let whole = solve(&free, rows, cols, &[agent], Order::Second);
+    let mut targets = vec![0u8; rows * cols];
+    // Four reachable targets near the agent (the first reachable cell from each point on),
+    // two in the sealed room.
+    for (r, c) in [(20, 50), (45, 25), (60, 70), (35, 40)] {
+        let i = (r * cols + c..rows * cols)
+            .find(|&i| {
+                whole
+                    .distance((i / cols) as isize, (i % cols) as isize)
+                    .is_finite()
+            })
+            .unwrap();
+        targets[i] = 1;
+    }
+    targets[110 * cols + 130] = 1;
+    targets[105 * cols + 125] = 1;
+    let reachable = (0..rows * cols)
+        .filter(|&i| targets[i] > 0)
+        .filter(|&i| {
+            whole
+                .distance((i / cols) as isize, (i % cols) as isize)
+                .is_finite()
+        })
+        .count();
+    assert_eq!(reachable, 4, "two targets are in the sealed room");
+    let mut fm = FastMarcher::new();
+    let stats = fm
+        .solve_until_all(
+            &free,
+            rows,
+            cols,
+            Sources::Cells(&[agent]),
+            &SolveOptions::default(),
+            &targets,
+            reachable,
+        )
+        .unwrap();
+    assert!(stats.reached_target);
+    for (i, _) in targets.iter().enumerate().filter(|(_, &t)| t > 0) {
+        let (r, c) = ((i / cols) as isize, (i % cols) as isize);
+        assert_eq!(
+            fm.distance(r, c).to_bits(),
+            whole.distance(r, c).to_bits(),
+            "target ({r}, {c})"
+        );
+    }
+    let all = (0..rows * cols)
+        .filter(|&i| {
+            whole
+                .distance((i / cols) as isize, (i % cols) as isize)
+                .is_finite()
+        })
+        .count();
+    assert!(stats.frozen * 2 < all, "froze {} of {all}", stats.frozen);
+    // Cells past the farthest target read +inf, not a tentative value.
+    assert_eq!(fm.distance(115, 5), f32::INFINITY);
+    assert!(whole.distance(115, 5).is_finite());
+    // A target mask of the wrong size is an error.
+    assert!(matches!(
+        fm.solve_until_all(
+            &free,
+            rows,
+            cols,
+            Sources::Cells(&[agent]),
+            &SolveOptions::default(),
+            &targets[1..],
+            reachable
+        ),
+        Err(FmmError::SizeMismatch { .. })
+    ));
+}

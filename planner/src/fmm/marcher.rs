@@ -19,6 +19,8 @@ pub struct FastMarcher {
     /// Marching state, see `stencil` for the encoding.
     d: Vec<f32>,
     queue: BucketQueue,
+    /// Padded flags of the cells `solve_until_all` waits for.
+    watch: Vec<u8>,
 }
 
 impl FastMarcher {
@@ -93,7 +95,7 @@ impl FastMarcher {
                 seeded += 1;
             }
         }
-        self.run(seeded, opts)
+        self.run::<false>(seeded, opts, 0)
     }
 
     /// Distances from `sources` over cells with `free[i] > 0`. Source cells are seeds even
@@ -107,6 +109,52 @@ impl FastMarcher {
         opts: &SolveOptions,
     ) -> Result<SolveStats, FmmError> {
         self.prepare(free, rows, cols)?;
+        let seeded = self.seed_sources(rows, cols, sources)?;
+        self.run::<false>(seeded, opts, 0)
+    }
+
+    /// As [`solve`](Self::solve), but stops as soon as every cell of `targets` (row-major, set
+    /// where above 0) that the front can reach is final; `reachable` says how many that is (a
+    /// flood from the sources tells, `crate::reach`). A caller that reads only those cells'
+    /// distances gets the same ones as from a whole solve; the cells not final then read
+    /// +inf. With `reachable` 0 it stops at the first cell frozen.
+    #[allow(clippy::too_many_arguments)]
+    pub fn solve_until_all(
+        &mut self,
+        free: &[u8],
+        rows: usize,
+        cols: usize,
+        sources: Sources<'_>,
+        opts: &SolveOptions,
+        targets: &[u8],
+        reachable: usize,
+    ) -> Result<SolveStats, FmmError> {
+        if targets.len() != rows * cols {
+            return Err(FmmError::SizeMismatch {
+                expected: rows * cols,
+                got: targets.len(),
+            });
+        }
+        self.prepare(free, rows, cols)?;
+        let pw = self.pw;
+        self.watch.clear();
+        self.watch.resize(self.d.len(), 0);
+        for (r, row) in targets.chunks_exact(cols).enumerate() {
+            let base = (r + PAD) * pw + PAD;
+            for (w, &t) in self.watch[base..base + cols].iter_mut().zip(row) {
+                *w = u8::from(t > 0);
+            }
+        }
+        let seeded = self.seed_sources(rows, cols, sources)?;
+        self.run::<true>(seeded, opts, reachable)
+    }
+
+    fn seed_sources(
+        &mut self,
+        rows: usize,
+        cols: usize,
+        sources: Sources<'_>,
+    ) -> Result<usize, FmmError> {
         let mut seeded = 0;
         match sources {
             Sources::Mask(mask) => {
@@ -131,7 +179,7 @@ impl FastMarcher {
                 }
             }
         }
-        self.run(seeded, opts)
+        Ok(seeded)
     }
 
     /// Size the state and mark free (far) and blocked cells; nothing is frozen yet.
@@ -226,7 +274,14 @@ impl FastMarcher {
         }
     }
 
-    fn run(&mut self, seeded: usize, opts: &SolveOptions) -> Result<SolveStats, FmmError> {
+    /// The march. With `WATCH`, it also stops once `watched` cells flagged in `watch` are final
+    /// (a const parameter, so the plain solve's loop has no test for it).
+    fn run<const WATCH: bool>(
+        &mut self,
+        seeded: usize,
+        opts: &SolveOptions,
+        mut watched: usize,
+    ) -> Result<SolveStats, FmmError> {
         if seeded == 0 {
             return Err(FmmError::NoSource);
         }
@@ -256,6 +311,13 @@ impl FastMarcher {
             self.d[p] = v;
             stats.frozen += 1;
             if target == Some(p) {
+                stats.reached_target = true;
+                break;
+            }
+            if WATCH && self.watch[p] != 0 {
+                watched = watched.saturating_sub(1);
+            }
+            if WATCH && watched == 0 {
                 stats.reached_target = true;
                 break;
             }
