@@ -57,6 +57,7 @@ impl Reach {
         if let Some(src) = sources {
             check_len(rows, cols, &[src.len()])?;
         }
+        let n = rows * cols;
         let pw = cols + 2;
         self.rows = rows;
         self.cols = cols;
@@ -93,20 +94,27 @@ impl Reach {
             }
         }
         self.state[ps] = REACHED;
-        self.queue.clear();
-        self.queue.push(ps as u32);
-        let mut head = 0;
-        while let Some(&p) = self.queue.get(head) {
+        // Every cell enters the queue once, so it never needs to grow: no capacity test per
+        // push (a quarter of the flood's instructions when it pushed). Entries are written
+        // before they are read, so the queue is not cleared.
+        if self.queue.len() < n + 1 {
+            self.queue.resize(n + 1, 0);
+        }
+        let (queue, state) = (&mut self.queue[..], &mut self.state[..]);
+        queue[0] = ps as u32;
+        let (mut head, mut tail) = (0, 1);
+        while head < tail {
+            let p = queue[head] as usize;
             head += 1;
-            let p = p as usize;
             for q in [p - 1, p + 1, p - pw, p + pw] {
-                let st = self.state[q];
+                let st = state[q];
                 if st == TARGET {
                     return Ok(Flood::Found);
                 }
                 if st == OPEN {
-                    self.state[q] = REACHED;
-                    self.queue.push(q as u32);
+                    state[q] = REACHED;
+                    queue[tail] = q as u32;
+                    tail += 1;
                 }
             }
         }
