@@ -194,19 +194,8 @@ impl PlannedField {
             (true, Some(rc)) => self.cut_off(map, rc),
             _ => false,
         };
-        let ok = if cut_off && self.approach_nearest_reachable(params, map, goal, &opts) {
-            true
-        } else {
-            self.fmm
-                .solve(
-                    &self.trav,
-                    map.rows,
-                    map.cols,
-                    Sources::Mask(&self.goal_mask),
-                    &opts,
-                )
-                .is_ok()
-        };
+        let ok = (cut_off && self.approach_nearest_reachable(params, map, goal, &opts))
+            || self.solve_from_goal_mask(map, &opts);
         self.replan_times = Some(ReplanTimes {
             total_ns: start.elapsed().as_nanos() as u64,
             fmm_ns: fmm_start.elapsed().as_nanos() as u64,
@@ -256,6 +245,11 @@ impl PlannedField {
             off_m = d2.sqrt() * map.resolution_m,
             "goal unreachable; heading for the nearest reachable cell"
         );
+        self.solve_from_goal_mask(map, opts)
+    }
+
+    /// The field from the goal cells in `goal_mask` over the traversible grid.
+    fn solve_from_goal_mask(&mut self, map: &MapView, opts: &SolveOptions) -> bool {
         self.fmm
             .solve(
                 &self.trav,
