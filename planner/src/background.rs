@@ -103,8 +103,7 @@ impl BackgroundPlanner {
         };
         if f.goal == tag.goal {
             FieldFor::ThisGoal
-        } else if goal.pass_through && f.goal_kind() == tag.goal_kind() && f.goal + 256 == tag.goal
-        {
+        } else if goal.pass_through && tag.follows(&f) {
             FieldFor::EarlierPoint
         } else {
             FieldFor::Nothing

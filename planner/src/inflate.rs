@@ -35,8 +35,8 @@ impl Inflater {
         check_len(rows, cols, &[mask.len(), out.len()])?;
         let far = u16::MAX;
         let n = rows * cols;
-        self.vdist.clear();
-        self.vdist.resize(n, far);
+        // Every cell is written by the downward pass, so the buffer needs no fill.
+        self.vdist.resize(n, 0);
         out.fill(0);
         if n == 0 {
             return Ok(());

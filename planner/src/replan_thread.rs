@@ -37,9 +37,20 @@ impl JobTag {
         (self.goal & 0xff) as u8
     }
 
+    /// The decider's goal epoch.
+    pub fn epoch(&self) -> u64 {
+        self.goal >> 8
+    }
+
+    /// Whether this tag's goal is the one the decider set right after `earlier`'s, of the same
+    /// kind (the next point along a flight).
+    pub fn follows(&self, earlier: &JobTag) -> bool {
+        self.goal_kind() == earlier.goal_kind() && self.epoch() == earlier.epoch() + 1
+    }
+
     /// The navigator's field key: which map and which goal the field is for.
     pub fn key(&self) -> u64 {
-        self.map_seq ^ ((self.goal >> 8) << 40) ^ (u64::from(self.goal_kind()) << 56)
+        self.map_seq ^ (self.epoch() << 40) ^ (u64::from(self.goal_kind()) << 56)
     }
 }
 

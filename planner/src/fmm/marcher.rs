@@ -117,7 +117,7 @@ impl FastMarcher {
     /// where above 0) that the front can reach is final; `reachable` says how many that is (a
     /// flood from the sources tells, `crate::reach`). A caller that reads only those cells'
     /// distances gets the same ones as from a whole solve; the cells not final then read
-    /// +inf. With `reachable` 0 it stops at the first cell frozen.
+    /// +inf. With `reachable` 0 it waits for nothing and is a whole solve.
     #[allow(clippy::too_many_arguments)]
     pub fn solve_until_all(
         &mut self,
@@ -316,10 +316,10 @@ impl FastMarcher {
             }
             if WATCH && self.watch[p] != 0 {
                 watched = watched.saturating_sub(1);
-            }
-            if WATCH && watched == 0 {
-                stats.reached_target = true;
-                break;
+                if watched == 0 {
+                    stats.reached_target = true;
+                    break;
+                }
             }
             // (Branch-free variants that always solve all four neighbours, scalar or as a 4-lane
             // batch, measured 1.5-2x slower: skipping frozen/blocked neighbours wins.)
