@@ -1,0 +1,113 @@
+#!/usr/bin/env bash
+# The robot's build: aarch64 binaries that run on the Go1's Jetson Nano (Ubuntu 18.04, glibc
+# 2.27), built here with cargo-zigbuild, and checked here under qemu-user (docs/robot.md).
+#
+#   scripts/aarch64.sh setup            rustup's aarch64 standard library, zig (PyPI, in a venv),
+#                                       cargo-zigbuild (crates.io), qemu-user and Debian's arm64
+#                                       glibc (apt). Exits 3 if rustup cannot fetch the library.
+#   scripts/aarch64.sh build [BIN...]   release build, glibc symbols pinned to 2.27, then fails if
+#                                       any binary needs a newer glibc. Default: the binaries
+#                                       scripts/install-robot.sh installs.
+#   scripts/aarch64.sh lockstep SET OUT [NATIVE_DIR]
+#                                       `mfnp eval` on SET with the graph's processes run as the
+#                                       aarch64 binaries under qemu-user (the launcher stays
+#                                       native); with NATIVE_DIR, an x86_64 run of the same
+#                                       episodes, every record must be identical.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+
+TARGET=aarch64-unknown-linux-gnu
+GLIBC=2.27
+ZIG_VERSION=0.13.0
+ZIGBUILD_VERSION=0.25.0
+ZIG_VENV="${MFNP_ZIG_VENV:-${XDG_CACHE_HOME:-$HOME/.cache}/mfnp-zig-venv}"
+SYSROOT=/usr/aarch64-linux-gnu
+OUT_DIR="target/$TARGET/release"
+BINS=(perception mapper planner decider go1-driver mfnp recorder)
+
+export PATH="$ZIG_VENV/bin:$PATH"
+
+setup() {
+    if ! rustup target list --installed | grep -qx "$TARGET"; then
+        rustup target add "$TARGET" || {
+            echo "aarch64: rustup cannot fetch the $TARGET standard library" >&2
+            exit 3
+        }
+    fi
+    if ! "$ZIG_VENV/bin/python" -m ziglang version 2>/dev/null | grep -qx "$ZIG_VERSION"; then
+        python3 -m venv "$ZIG_VENV"
+        "$ZIG_VENV/bin/pip" install -q "ziglang==$ZIG_VERSION"
+    fi
+    if ! cargo-zigbuild --version 2>/dev/null | grep -qx "cargo-zigbuild $ZIGBUILD_VERSION"; then
+        cargo install cargo-zigbuild --version "$ZIGBUILD_VERSION" --locked
+    fi
+    if ! command -v qemu-aarch64 >/dev/null || [ ! -e "$SYSROOT/lib/ld-linux-aarch64.so.1" ]; then
+        export DEBIAN_FRONTEND=noninteractive
+        apt-get install -y -q qemu-user libc6-arm64-cross libgcc-s1-arm64-cross >/dev/null ||
+            { apt-get update -q >/dev/null && apt-get install -y -q qemu-user libc6-arm64-cross libgcc-s1-arm64-cross >/dev/null; }
+    fi
+    echo "aarch64: $(rustc --version), zig $("$ZIG_VENV/bin/python" -m ziglang version), $(cargo-zigbuild --version), $(qemu-aarch64 --version | head -1)"
+}
+
+# The newest glibc symbol version binary $1 needs.
+glibc_needed() {
+    objdump -T "$1" | grep -o 'GLIBC_[0-9.]*' | sed 's/GLIBC_//' | sort -uV | tail -1
+}
+
+build() {
+    local bins=("$@")
+    [ ${#bins[@]} -gt 0 ] || bins=("${BINS[@]}")
+    local args=()
+    for b in "${bins[@]}"; do args+=(--bin "$b"); done
+    local start=$SECONDS
+    cargo zigbuild --release --target "$TARGET.$GLIBC" "${args[@]}"
+    echo "aarch64: built in $((SECONDS - start)) s"
+    local bad=0
+    for b in "${bins[@]}"; do
+        local f="$OUT_DIR/$b" need
+        file "$f" | grep -q 'ARM aarch64' || { echo "aarch64: $f is not an aarch64 binary" >&2; bad=1; continue; }
+        need=$(glibc_needed "$f")
+        if [ "$(printf '%s\n%s\n' "$need" "$GLIBC" | sort -V | tail -1)" != "$GLIBC" ]; then
+            echo "aarch64: $b needs glibc $need, newer than the Nano's $GLIBC" >&2
+            bad=1
+        else
+            echo "aarch64: $b needs glibc $need (<= $GLIBC), $(du -k "$f" | cut -f1) KiB"
+        fi
+    done
+    return $bad
+}
+
+lockstep() {
+    local set=${1:?usage: aarch64.sh lockstep SET OUT [NATIVE_DIR]} out=${2:?usage: aarch64.sh lockstep SET OUT [NATIVE_DIR]}
+    local native=${3:-}
+    [ -x target/release/mfnp ] || { echo "aarch64: the native launcher target/release/mfnp is not built" >&2; exit 2; }
+    local wrap
+    wrap=$(mktemp -d)
+    trap 'rm -rf "$wrap"' RETURN
+    # The launcher starts BIN_DIR/NAME; each wrapper runs the aarch64 NAME under qemu-user.
+    for b in perception mapper planner decider go1-driver recorder; do
+        [ -x "$OUT_DIR/$b" ] || continue
+        printf '#!/bin/sh\nexec qemu-aarch64 -L %s %s "$@"\n' "$SYSROOT" "$PWD/$OUT_DIR/$b" >"$wrap/$b"
+        chmod +x "$wrap/$b"
+    done
+    printf '[launcher]\nbin_dir = "%s"\n' "$wrap" >"$wrap/aarch64.toml"
+    rm -rf "$out"
+    mkdir -p "$(dirname "$out")"
+    local start=$SECONDS
+    ./target/release/mfnp eval --set "$set" --policy mfnp --out "$out" --jobs 2 \
+        --config "$wrap/aarch64.toml" 2>"$out.log" || { tail -30 "$out.log"; exit 1; }
+    echo "aarch64: $set under qemu-user in $((SECONDS - start)) s"
+    grep -q "$wrap/perception" "$out.log" || { echo "aarch64: the graph did not run the aarch64 binaries" >&2; exit 1; }
+    if [ -n "$native" ]; then
+        python3 scripts/eval_same.py "$native" "$out"
+    fi
+}
+
+cmd=${1:-}
+shift || true
+case "$cmd" in
+    setup) setup ;;
+    build) build "$@" ;;
+    lockstep) lockstep "$@" ;;
+    *) sed -n '2,16p' "$0" >&2; exit 2 ;;
+esac
