@@ -8,6 +8,11 @@
 #   scripts/aarch64.sh build [BIN...]   release build, glibc symbols pinned to 2.27, then fails if
 #                                       any binary needs a newer glibc. Default: the binaries
 #                                       scripts/install-robot.sh installs.
+#   scripts/aarch64.sh test [CARGO_TEST_ARGS...]
+#                                       tests built for aarch64, run under qemu-user. Default:
+#                                       the driver's codec (unit, test vectors, round trips), the
+#                                       fast marcher's and the mapper's unit tests. Tests that
+#                                       start a process binary cannot run (no binfmt handler).
 #   scripts/aarch64.sh lockstep SET OUT [NATIVE_DIR]
 #                                       `mfnp eval` on SET with the graph's processes run as the
 #                                       aarch64 binaries under qemu-user (the launcher stays
@@ -77,13 +82,24 @@ build() {
     return $bad
 }
 
+unit_tests() {
+    export CARGO_TARGET_AARCH64_UNKNOWN_LINUX_GNU_RUNNER="qemu-aarch64 -L $SYSROOT"
+    local t=(cargo-zigbuild test --release --target "$TARGET.$GLIBC")
+    if [ $# -gt 0 ]; then
+        "${t[@]}" "$@"
+        return
+    fi
+    "${t[@]}" -p mfnp-go1-driver --lib --test vectors --test roundtrip
+    "${t[@]}" -p mfnp-planner --lib --test fmm
+    "${t[@]}" -p mfnp-mapper --lib
+}
+
 lockstep() {
     local set=${1:?usage: aarch64.sh lockstep SET OUT [NATIVE_DIR]} out=${2:?usage: aarch64.sh lockstep SET OUT [NATIVE_DIR]}
     local native=${3:-}
     [ -x target/release/mfnp ] || { echo "aarch64: the native launcher target/release/mfnp is not built" >&2; exit 2; }
-    local wrap
     wrap=$(mktemp -d)
-    trap 'rm -rf "$wrap"' RETURN
+    trap 'rm -rf "$wrap"' EXIT
     # The launcher starts BIN_DIR/NAME; each wrapper runs the aarch64 NAME under qemu-user.
     for b in perception mapper planner decider go1-driver recorder; do
         [ -x "$OUT_DIR/$b" ] || continue
@@ -108,6 +124,7 @@ shift || true
 case "$cmd" in
     setup) setup ;;
     build) build "$@" ;;
+    test) unit_tests "$@" ;;
     lockstep) lockstep "$@" ;;
-    *) sed -n '2,16p' "$0" >&2; exit 2 ;;
+    *) sed -n '2,19p' "$0" >&2; exit 2 ;;
 esac
