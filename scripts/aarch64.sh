@@ -11,8 +11,9 @@
 #   scripts/aarch64.sh test [CARGO_TEST_ARGS...]
 #                                       tests built for aarch64, run under qemu-user. Default:
 #                                       the driver's codec (unit, test vectors, round trips), the
-#                                       fast marcher's and the mapper's unit tests. Tests that
-#                                       start a process binary cannot run (no binfmt handler).
+#                                       planner's unit and fast-marching tests, the mapper's unit
+#                                       tests. Tests that start a process binary cannot run here
+#                                       (no binfmt handler for qemu is installed).
 #   scripts/aarch64.sh lockstep SET OUT [NATIVE_DIR]
 #                                       `mfnp eval` on SET with the graph's processes run as the
 #                                       aarch64 binaries under qemu-user (the launcher stays
@@ -70,7 +71,7 @@ build() {
     local bad=0
     for b in "${bins[@]}"; do
         local f="$OUT_DIR/$b" need
-        file "$f" | grep -q 'ARM aarch64' || { echo "aarch64: $f is not an aarch64 binary" >&2; bad=1; continue; }
+        readelf -h "$f" 2>/dev/null | grep -q 'Machine:.*AArch64' || { echo "aarch64: $f is not an aarch64 binary" >&2; bad=1; continue; }
         need=$(glibc_needed "$f")
         if [ "$(printf '%s\n%s\n' "$need" "$GLIBC" | sort -V | tail -1)" != "$GLIBC" ]; then
             echo "aarch64: $b needs glibc $need, newer than the Nano's $GLIBC" >&2
@@ -126,5 +127,5 @@ case "$cmd" in
     build) build "$@" ;;
     test) unit_tests "$@" ;;
     lockstep) lockstep "$@" ;;
-    *) sed -n '2,19p' "$0" >&2; exit 2 ;;
+    *) sed -n '2,20p' "$0" >&2; exit 2 ;;
 esac
