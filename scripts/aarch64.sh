@@ -127,5 +127,5 @@ case "$cmd" in
     build) build "$@" ;;
     test) unit_tests "$@" ;;
     lockstep) lockstep "$@" ;;
-    *) sed -n '2,20p' "$0" >&2; exit 2 ;;
+    *) sed -n '2,21p' "$0" >&2; exit 2 ;;
 esac
