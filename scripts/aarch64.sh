@@ -35,7 +35,8 @@ export PATH="$ZIG_VENV/bin:$PATH"
 
 setup() {
     if ! rustup target list --installed | grep -qx "$TARGET"; then
-        rustup target add "$TARGET" || {
+        # Bounded: a network that drops packets rather than refusing them must not hang CI.
+        timeout 600 rustup target add "$TARGET" || {
             echo "aarch64: rustup cannot fetch the $TARGET standard library" >&2
             exit 3
         }
