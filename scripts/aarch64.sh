@@ -14,6 +14,10 @@
 #                                       planner's unit and fast-marching tests, the mapper's unit
 #                                       tests. Tests that start a process binary cannot run here
 #                                       (no binfmt handler for qemu is installed).
+#   scripts/aarch64.sh driver [SECONDS]  the aarch64 go1-driver under qemu-user against the
+#                                       simulator's Go1 emulator (native) over UDP on loopback
+#                                       (default 30 s): fails unless it sent at ~500 Hz, took
+#                                       the replies, dropped none and stopped cleanly.
 #   scripts/aarch64.sh lockstep SET OUT [NATIVE_DIR]
 #                                       `mfnp eval` on SET with the graph's processes run as the
 #                                       aarch64 binaries under qemu-user (the launcher stays
@@ -96,6 +100,42 @@ unit_tests() {
     "${t[@]}" -p mfnp-mapper --lib
 }
 
+driver() {
+    local secs=${1:-30}
+    [ -x target/release/mfnp-sim ] || { echo "aarch64: the native target/release/mfnp-sim is not built" >&2; exit 2; }
+    tmp=$(mktemp -d)
+    trap 'kill "${emu:-}" 2>/dev/null || true; rm -rf "$tmp" "/tmp/a64drv$$/"' EXIT
+    printf '[graph]\nprefix = "a64drv%s_"\nroot_path = "/tmp/a64drv%s/"\nmode = "realtime"\n[driver]\nbind_addr = "127.0.0.1"\n' $$ $$ >"$tmp/cfg.toml"
+    ./target/release/mfnp-sim go1-emulator --bind 127.0.0.1:18282 --seconds $((secs + 10)) >"$tmp/emu.log" 2>&1 &
+    emu=$!
+    sleep 1
+    qemu-aarch64 -L "$SYSROOT" "$OUT_DIR/go1-driver" --config "$tmp/cfg.toml" --robot 127.0.0.1:18282 \
+        --local-port 18291 --stats "$tmp/stats.json" 2>"$tmp/driver.log" &
+    local drv=$!
+    sleep "$secs"
+    kill -TERM "$drv"
+    wait "$drv" || { tail -20 "$tmp/driver.log"; echo "aarch64: the driver did not stop cleanly" >&2; exit 1; }
+    python3 - "$tmp/stats.json" "$secs" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+secs = float(sys.argv[2])
+link, gaps = s["link"], s["send_gaps"]
+print(f"aarch64: go1-driver under qemu-user, {secs:.0f} s: sent {link['sent']}, accepted {link['accepted']}, "
+      f"send gap p50 {gaps['p50_us']} us, p99 {gaps['p99_us']} us, max {gaps['max_us']} us (emulated: not the Nano's timing)")
+problems = []
+if link["sent"] < 0.9 * 500 * secs:
+    problems.append(f"sent {link['sent']} HighCmd, under 90 % of 500 Hz")
+if link["accepted"] < 0.9 * link["sent"]:
+    problems.append(f"accepted {link['accepted']} HighState of {link['sent']} sent")
+dropped = {k: v for k, v in link.items() if k.startswith("dropped_") and v}
+if dropped or link["send_errors"]:
+    problems.append(f"drops {dropped}, send errors {link['send_errors']}")
+for p in problems:
+    print("aarch64: " + p, file=sys.stderr)
+sys.exit(1 if problems else 0)
+PY
+}
+
 lockstep() {
     local set=${1:?usage: aarch64.sh lockstep SET OUT [NATIVE_DIR]} out=${2:?usage: aarch64.sh lockstep SET OUT [NATIVE_DIR]}
     local native=${3:-}
@@ -127,6 +167,7 @@ case "$cmd" in
     setup) setup ;;
     build) build "$@" ;;
     test) unit_tests "$@" ;;
+    driver) driver "$@" ;;
     lockstep) lockstep "$@" ;;
-    *) sed -n '2,21p' "$0" >&2; exit 2 ;;
+    *) sed -n '2,25p' "$0" >&2; exit 2 ;;
 esac
