@@ -14,10 +14,10 @@
 #                                       planner's unit and fast-marching tests, the mapper's unit
 #                                       tests. Tests that start a process binary cannot run here
 #                                       (no binfmt handler for qemu is installed).
-#   scripts/aarch64.sh driver [SECONDS]  the aarch64 go1-driver under qemu-user against the
-#                                       simulator's Go1 emulator (native) over UDP on loopback
-#                                       (default 30 s): fails unless it sent at ~500 Hz, took
-#                                       the replies, dropped none and stopped cleanly.
+#   scripts/aarch64.sh driver [SECONDS]  scripts/driver_jitter.sh with the aarch64 go1-driver
+#                                       under qemu-user (default 30 s): fails unless it sent at
+#                                       ~500 Hz, took the replies, dropped none and stopped
+#                                       cleanly.
 #   scripts/aarch64.sh lockstep SET OUT [NATIVE_DIR]
 #                                       `mfnp eval` on SET with the graph's processes run as the
 #                                       aarch64 binaries under qemu-user (the launcher stays
@@ -103,19 +103,10 @@ unit_tests() {
 driver() {
     local secs=${1:-30}
     [ -x target/release/mfnp-sim ] || { echo "aarch64: the native target/release/mfnp-sim is not built" >&2; exit 2; }
-    tmp=$(mktemp -d)
-    trap 'kill "${emu:-}" 2>/dev/null || true; rm -rf "$tmp" "/tmp/a64drv$$/"' EXIT
-    printf '[graph]\nprefix = "a64drv%s_"\nroot_path = "/tmp/a64drv%s/"\nmode = "realtime"\n[driver]\nbind_addr = "127.0.0.1"\n' $$ $$ >"$tmp/cfg.toml"
-    ./target/release/mfnp-sim go1-emulator --bind 127.0.0.1:18282 --seconds $((secs + 10)) >"$tmp/emu.log" 2>&1 &
-    emu=$!
-    sleep 1
-    qemu-aarch64 -L "$SYSROOT" "$OUT_DIR/go1-driver" --config "$tmp/cfg.toml" --robot 127.0.0.1:18282 \
-        --local-port 18291 --stats "$tmp/stats.json" 2>"$tmp/driver.log" &
-    local drv=$!
-    sleep "$secs"
-    kill -TERM "$drv"
-    wait "$drv" || { tail -20 "$tmp/driver.log"; echo "aarch64: the driver did not stop cleanly" >&2; exit 1; }
-    python3 - "$tmp/stats.json" "$secs" <<'PY'
+    stats=$(mktemp)
+    trap 'rm -f "$stats"' EXIT
+    GO1_DRIVER="qemu-aarch64 -L $SYSROOT $PWD/$OUT_DIR/go1-driver" bash scripts/driver_jitter.sh "$secs" >"$stats"
+    python3 - "$stats" "$secs" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1]))
 secs = float(sys.argv[2])
