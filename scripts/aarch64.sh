@@ -14,6 +14,9 @@
 #                                       planner's unit and fast-marching tests, the mapper's unit
 #                                       tests. Tests that start a process binary cannot run here
 #                                       (no binfmt handler for qemu is installed).
+#   scripts/aarch64.sh install          scripts/verify_install.sh on the aarch64 binaries: the
+#                                       installer splits their debug info off, and the stripped
+#                                       launcher still runs under qemu-user.
 #   scripts/aarch64.sh driver [SECONDS]  scripts/driver_jitter.sh with the aarch64 go1-driver
 #                                       under qemu-user (default 30 s): fails unless it sent at
 #                                       ~500 Hz, took the replies, dropped none and stopped
@@ -36,6 +39,10 @@ OUT_DIR="target/$TARGET/release"
 BINS=(perception mapper planner decider go1-driver mfnp recorder)
 
 export PATH="$ZIG_VENV/bin:$PATH"
+# A GNU build ID in every binary, as the native linker writes by default and zig's does not: the
+# installer files the split debug info under it, where gdb, perf and systemd-coredump look
+# (/usr/lib/debug/.build-id/). The same flags for build and test, or each rebuilds the other.
+export CARGO_TARGET_AARCH64_UNKNOWN_LINUX_GNU_RUSTFLAGS="-C link-arg=-Wl,--build-id=sha1"
 
 setup() {
     if ! rustup target list --installed | grep -qx "$TARGET"; then
@@ -52,10 +59,13 @@ setup() {
     if ! cargo-zigbuild --version 2>/dev/null | grep -qx "cargo-zigbuild $ZIGBUILD_VERSION"; then
         cargo install cargo-zigbuild --version "$ZIGBUILD_VERSION" --locked
     fi
-    if ! command -v qemu-aarch64 >/dev/null || [ ! -e "$SYSROOT/lib/ld-linux-aarch64.so.1" ]; then
+    if ! command -v qemu-aarch64 >/dev/null || [ ! -e "$SYSROOT/lib/ld-linux-aarch64.so.1" ] ||
+        ! command -v aarch64-linux-gnu-objcopy >/dev/null; then
+        # binutils-aarch64-linux-gnu: an objcopy that reads aarch64, for the installer's split.
+        local pkgs=(qemu-user libc6-arm64-cross libgcc-s1-arm64-cross binutils-aarch64-linux-gnu)
         export DEBIAN_FRONTEND=noninteractive
-        apt-get install -y -q qemu-user libc6-arm64-cross libgcc-s1-arm64-cross >/dev/null ||
-            { apt-get update -q >/dev/null && apt-get install -y -q qemu-user libc6-arm64-cross libgcc-s1-arm64-cross >/dev/null; }
+        apt-get install -y -q "${pkgs[@]}" >/dev/null ||
+            { apt-get update -q >/dev/null && apt-get install -y -q "${pkgs[@]}" >/dev/null; }
     fi
     echo "aarch64: $(rustc --version), zig $("$ZIG_VENV/bin/python" -m ziglang version), $(cargo-zigbuild --version), $(qemu-aarch64 --version | head -1)"
 }
@@ -77,6 +87,7 @@ build() {
     for b in "${bins[@]}"; do
         local f="$OUT_DIR/$b" need
         readelf -h "$f" 2>/dev/null | grep -q 'Machine:.*AArch64' || { echo "aarch64: $f is not an aarch64 binary" >&2; bad=1; continue; }
+        [[ "$(readelf -n "$f")" == *"Build ID"* ]] || { echo "aarch64: $b has no build ID" >&2; bad=1; }
         need=$(glibc_needed "$f")
         if [ "$(printf '%s\n%s\n' "$need" "$GLIBC" | sort -V | tail -1)" != "$GLIBC" ]; then
             echo "aarch64: $b needs glibc $need, newer than the Nano's $GLIBC" >&2
@@ -158,7 +169,8 @@ case "$cmd" in
     setup) setup ;;
     build) build "$@" ;;
     test) unit_tests "$@" ;;
+    install) RUNNER="qemu-aarch64 -L $SYSROOT" bash scripts/verify_install.sh --target "$TARGET" ;;
     driver) driver "$@" ;;
     lockstep) lockstep "$@" ;;
-    *) sed -n '2,25p' "$0" >&2; exit 2 ;;
+    *) sed -n '2,28p' "$0" >&2; exit 2 ;;
 esac

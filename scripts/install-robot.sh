@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # Installs the MFNP stack for systemd (docs/robot.md):
 #   binaries  -> ROOT/usr/local/bin/          perception mapper planner decider go1-driver mfnp
-#                                             (recorder too, if it was built)
+#                                             (recorder too, if it was built), debug info split off
+#   debug     -> ROOT/usr/lib/debug/.build-id/ their DWARF, where gdb, perf and systemd-coredump
+#                                             look it up by build ID (usr/lib/debug/usr/local/bin/
+#                                             NAME.debug for a binary without one)
 #   units     -> ROOT/etc/systemd/system/     mfnp.target, mfnp-*.service
 #   user      -> ROOT/etc/sysusers.d/mfnp.conf (system user and group `mfnp`)
 #   config    -> ROOT/etc/mfnp/mfnp.toml      from deploy/mfnp.toml, only if absent
@@ -9,29 +12,34 @@
 # installed config with `mfnp config check`, and with --enable `systemctl enable mfnp.target`.
 # Nothing is started.
 #
-#   scripts/install-robot.sh [--target TRIPLE | --bin-dir DIR] [--prefix ROOT] [--enable] [--dry-run]
+#   scripts/install-robot.sh [--target TRIPLE | --bin-dir DIR] [--prefix ROOT] [--enable]
+#                            [--keep-debug] [--dry-run]
 #
 #   --target TRIPLE  binaries from target/TRIPLE/release (default: target/release)
 #   --bin-dir DIR    binaries from DIR
 #   --prefix ROOT    install under ROOT (staging, packaging; also DESTDIR=ROOT); no systemctl
 #   --enable         start the stack at boot (a symlink under ROOT when staging)
+#   --keep-debug     install the binaries as built, debug info inside (the release profile's line
+#                    tables make perception about 160 MiB on aarch64, 29 MiB without them)
 #   --dry-run        print what would be done, change nothing
 set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 
-usage() { sed -n '2,18p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit "${1:-2}"; }
+usage() { sed -n '2,25p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit "${1:-2}"; }
 
 bin_dir=""
 target=""
 root="${DESTDIR:-}"
 enable=0
 dry=0
+keep_debug=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --target) target="${2:?--target needs a triple}"; shift 2 ;;
     --bin-dir) bin_dir="${2:?--bin-dir needs a directory}"; shift 2 ;;
     --prefix) root="${2:?--prefix needs a directory}"; shift 2 ;;
     --enable) enable=1; shift ;;
+    --keep-debug) keep_debug=1; shift ;;
     --dry-run|-n) dry=1; shift ;;
     -h|--help) usage 0 ;;
     *) echo "install-robot: unknown argument $1" >&2; usage ;;
@@ -75,8 +83,54 @@ fi
 echo "install-robot: from $bin_dir into ${root:-/}$([ "$dry" = 1 ] && echo ' (dry run)')"
 run install -d -m 0755 "$root/usr/local/bin" "$root/etc/systemd/system" "$root/etc/sysusers.d" \
   "$root/etc/mfnp"
+# install_split SRC NAME: the binary without its DWARF (symbols kept, so perf and backtraces
+# still name functions) and the DWARF in a debug file of its own, linked to it by build ID and
+# by .gnu_debuglink. A file with no debug sections (or not ELF) is installed as it is.
+install_split() {
+  local src="$1" name="$2" dest="$root/usr/local/bin/$2"
+  # Read whole, not piped into grep -q: with pipefail, grep's early exit fails readelf (SIGPIPE).
+  local sections
+  sections="$(readelf -S "$src" 2>/dev/null || true)"
+  if [ "$keep_debug" = 1 ] || [[ "$sections" != *.debug_* ]]; then
+    run install -m 0755 "$src" "$dest"
+    return
+  fi
+  local id debug
+  id="$(readelf -n "$src" | sed -n 's/.*Build ID: \([0-9a-f]*\).*/\1/p' | head -1)"
+  if [ -n "$id" ]; then
+    debug="$root/usr/lib/debug/.build-id/${id:0:2}/${id:2}.debug"
+  else
+    debug="$root/usr/lib/debug/usr/local/bin/$name.debug"
+  fi
+  if [ "$dry" = 1 ]; then
+    printf '[dry-run] split %q: %q + %q\n' "$src" "$dest" "$debug"
+    return
+  fi
+  # GNU objcopy reads only its own architecture (Debian's x86_64 one refuses an aarch64 file):
+  # the cross one (binutils-aarch64-linux-gnu) or llvm-objcopy, which reads all of them.
+  local work tool
+  work="$(mktemp -d)"
+  for tool in objcopy aarch64-linux-gnu-objcopy llvm-objcopy $(compgen -c llvm-objcopy- | sort -uV | tail -1); do
+    command -v "$tool" >/dev/null 2>&1 || continue
+    if "$tool" --only-keep-debug "$src" "$work/$(basename "$debug")" 2>/dev/null &&
+      "$tool" --strip-debug --add-gnu-debuglink="$work/$(basename "$debug")" "$src" "$work/bin" 2>/dev/null; then
+      install -d -m 0755 "$(dirname "$debug")"
+      install -m 0644 "$work/$(basename "$debug")" "$debug"
+      install -m 0755 "$work/bin" "$dest"
+      echo "install-robot: $name $(( $(stat -c %s "$src") >> 20 )) MiB -> $(( $(stat -c %s "$dest") >> 20 )) MiB, debug info in ${debug#"$root"}"
+      rm -rf "$work"
+      return
+    fi
+  done
+  rm -rf "$work"
+  echo "install-robot: cannot split the debug info of $src: no objcopy here reads it" >&2
+  echo "  install binutils-aarch64-linux-gnu or llvm (llvm-objcopy reads every architecture)," >&2
+  echo "  or pass --keep-debug" >&2
+  exit 1
+}
+
 for b in "${bins[@]}"; do
-  run install -m 0755 "$bin_dir/$b" "$root/usr/local/bin/$b"
+  install_split "$bin_dir/$b" "$b"
 done
 for u in "${units[@]}"; do
   run install -m 0644 "$repo/deploy/systemd/$u" "$root/etc/systemd/system/$u"
