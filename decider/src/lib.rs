@@ -25,5 +25,6 @@ pub mod process;
 pub mod spent;
 pub mod stair_policy;
 pub mod target;
+pub mod turn_cost;
 
 pub use geom::Point2;

@@ -47,6 +47,7 @@ pub fn nav_params(cfg: &Config) -> NavParams {
     p.discrete.clearance_weight = cfg.planner.clearance_cost_weight;
     p.discrete.aim_cells = (cfg.planner.aim_m / res).round() as usize;
     p.discrete.aim_within_rad = cfg.planner.aim_within_deg.to_radians();
+    p.discrete.walk_deadband_rad = cfg.planner.walk_deadband_deg.to_radians();
     p.discrete.stall_stop_cells = cfg.planner.stall_stop_m / res;
     p.discrete.approach_stop_cells = cfg.planner.approach_stop_m / res;
     p.pursuit.stop_radius_cells = cfg.planner.stop_radius_m / res;

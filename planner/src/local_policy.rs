@@ -119,6 +119,9 @@ pub struct DiscreteParams {
     /// The aim is used only beyond the short-term goal and within this angle of it (seen from
     /// the agent); at PI or more (the default), always.
     pub aim_within_rad: f32,
+    /// Dead band while walking (hysteresis): after a step forward the agent steps on until
+    /// the aim is this far off its heading (20 degrees); at `deadband_rad` or less, none.
+    pub walk_deadband_rad: f32,
     /// STOP at a target goal from up to this far (cells) when no cell on the ring is nearer
     /// to it: the agent stands as close as the inflated map lets it, and walking on would
     /// only lead away and back.
@@ -142,6 +145,7 @@ impl Default for DiscreteParams {
             clearance_weight: 1.0,
             aim_cells: 20,
             aim_within_rad: PI,
+            walk_deadband_rad: 20f32.to_radians(),
             stall_stop_cells: 10.0,
             approach_stop_cells: 21.0,
         }
@@ -202,6 +206,8 @@ pub struct Decision {
 pub struct DiscretePolicy {
     pub params: DiscreteParams,
     committed: Option<f32>,
+    /// The last action was a step forward (the walking dead band applies).
+    walking: bool,
 }
 
 impl DiscretePolicy {
@@ -209,12 +215,14 @@ impl DiscretePolicy {
         Self {
             params,
             committed: None,
+            walking: false,
         }
     }
 
     /// Forget the committed heading (new goal or new episode).
     pub fn reset(&mut self) {
         self.committed = None;
+        self.walking = false;
     }
 
     /// Next action. `goal_is_target`: STOP on arrival (object goal) instead of only flagging
@@ -234,6 +242,19 @@ impl DiscretePolicy {
     /// leaves two or three cells wide can lie between two headings of the turn lattice, and
     /// the agent would walk away from it and back for the rest of the episode (val 00277).
     pub fn act_with(
+        &mut self,
+        field: &FastMarcher,
+        trav: &[u8],
+        footprint: Option<Footprint<'_>>,
+        pose: Pose2,
+        goal_is_target: bool,
+    ) -> Decision {
+        let dec = self.decide(field, trav, footprint, pose, goal_is_target);
+        self.walking = dec.action == Action::MoveForward;
+        dec
+    }
+
+    fn decide(
         &mut self,
         field: &FastMarcher,
         trav: &[u8],
@@ -351,9 +372,14 @@ impl DiscretePolicy {
             ((r as f32 + 0.5 - pose.y).atan2(c as f32 + 0.5 - pose.x)).rem_euclid(2.0 * PI);
         let target = self.committed.unwrap_or(to_stg);
         let rel = wrap(target - pose.heading);
-        if rel > p.deadband_rad {
+        let band = if self.walking && self.committed.is_none() {
+            p.walk_deadband_rad.max(p.deadband_rad)
+        } else {
+            p.deadband_rad
+        };
+        if rel > band {
             dec.action = Action::TurnLeft;
-        } else if rel < -p.deadband_rad {
+        } else if rel < -band {
             dec.action = Action::TurnRight;
         } else if self.forward_clear(trav, rows, cols, pose) {
             self.committed = None;

@@ -536,13 +536,22 @@ fn a_target_the_agent_cannot_get_nearer_to_is_stopped_at() {
 
 /// Walks the discrete agent (exact 0.25 m steps and 30 degree turns) across an open field to a
 /// goal 20 degrees off its heading; returns (turns, forward steps, reached).
+/// Without the walking dead band, which hides the ring's swings as well (the aim on its own).
 fn walk_open_field(aim_cells: usize) -> (usize, usize, bool) {
+    walk_open_field_with(
+        DiscreteParams {
+            aim_cells,
+            walk_deadband_rad: 15f32.to_radians(),
+            ..DiscreteParams::default()
+        },
+        (80, 90),
+    )
+}
+
+fn walk_open_field_with(params: DiscreteParams, goal: (usize, usize)) -> (usize, usize, bool) {
     let trav = vec![1u8; ROWS * COLS];
-    let fm = field_to(&trav, ROWS, COLS, (80, 90));
-    let mut policy = DiscretePolicy::new(DiscreteParams {
-        aim_cells,
-        ..DiscreteParams::default()
-    });
+    let fm = field_to(&trav, ROWS, COLS, goal);
+    let mut policy = DiscretePolicy::new(params);
     let mut pose = Pose2 {
         x: 10.5,
         y: 50.5,
@@ -572,6 +581,31 @@ fn walk_open_field(aim_cells: usize) -> (usize, usize, bool) {
         }
     }
     (turns, forward, false)
+}
+
+/// A way 15 degrees off the turn lattice, between two headings: with the walking dead band the
+/// agent steps on along one heading and corrects now and then, instead of turning left and
+/// right by turns (left, forward, right, forward).
+#[test]
+fn a_walking_dead_band_costs_fewer_turns_between_two_headings() {
+    let walk = |deg: f32| {
+        walk_open_field_with(
+            DiscreteParams {
+                walk_deadband_rad: deg.to_radians(),
+                ..DiscreteParams::default()
+            },
+            // 79 columns east and 21 rows south of the start: 15 degrees.
+            (72, 90),
+        )
+    };
+    let (turns_off, fwd_off, reached_off) = walk(15.0);
+    let (turns_on, fwd_on, reached_on) = walk(25.0);
+    eprintln!("walking band 25: {turns_on} turns / {fwd_on} steps; 15: {turns_off} / {fwd_off}");
+    assert!(reached_off && reached_on);
+    assert!(
+        turns_on < turns_off,
+        "walking band 25: {turns_on} turns / {fwd_on} steps; 15: {turns_off} / {fwd_off}"
+    );
 }
 
 /// Steering at a point 1 m along the way instead of at the ring cell one step ahead: the same

@@ -47,6 +47,8 @@ pub struct PolicyConfig {
     /// then only turns) plus 0.1 m. A tighter test left agents turning at the entrance until the
     /// floor change timed out.
     pub entrance_reached_m: f32,
+    /// Metres of way a radian of turning to face a frontier's way counts as (0: not counted).
+    pub frontier_turn_m_per_rad: f32,
     /// Turn this far on the spot at the start of an episode (0: no look).
     pub look_around_deg: f32,
     /// ... and again on arriving on a new floor.
@@ -132,6 +134,7 @@ impl PolicyConfig {
             explore_radius_m: 0.4,
             surroundings_half: 40,
             entrance_reached_m: ENTRANCE_RADIUS_M + cfg.planner.stop_radius_m + 0.1,
+            frontier_turn_m_per_rad: d.frontier_turn_m_per_rad,
             look_around_deg: d.look_around_deg,
             look_on_new_floor: d.look_on_new_floor,
             down_tilt: (d.down_tilt_deg / 30.0).round().clamp(-2.0, 0.0) as i8,

@@ -1,13 +1,17 @@
 //! Side-by-side FMM benchmark: ours vs scikit-fmm (order 2) on the grids `fmm_bench.py dump`
-//! writes, in one run, with the accuracy from `fmm_bench.py compare`.
+//! writes, in one run, with the accuracy from `fmm_bench.py compare`. A breadth-first flood of
+//! the same cells from the goal (`reach`) is timed too: what visiting them in a plain queue
+//! costs, so "ours / flood" says how far the march is from the cost of reaching every cell.
 //!
 //! cargo run --release -p mfnp-planner --bin fmm_bench -- [--sizes 480,960,2400] [--runs N]
 //!     [--dir /tmp/mfnp_fmm_bench] [--anchor /work/shared/bench]
 
 use mfnp_planner::fmm::{FastMarcher, SolveOptions};
-use mfnp_planner::fmm_cli::{load_dump, time_solves, write_f32};
+use mfnp_planner::fmm_cli::{load_dump, time_solves, write_f32, DumpedGrid};
+use mfnp_planner::reach::Reach;
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
+use std::time::Instant;
 
 struct Args {
     sizes: String,
@@ -52,6 +56,25 @@ fn anchor(a: &Args, args: &[&str]) -> Result<String, String> {
         ));
     }
     Ok(String::from_utf8_lossy(&out.stdout).into_owned())
+}
+
+/// Median ms of `runs` floods from the first goal cell over the free cells (NaN without a goal).
+fn time_flood(g: &DumpedGrid, runs: usize) -> f64 {
+    let Some(goal) = g.codes.iter().position(|&c| c == 2) else {
+        return f64::NAN;
+    };
+    let start = (goal / g.cols, goal % g.cols);
+    let mut reach = Reach::default();
+    let mut ms: Vec<f64> = (0..runs.max(1))
+        .map(|_| {
+            let t0 = Instant::now();
+            // Without sources it floods every cell connected to the start.
+            let _ = reach.flood(&g.codes, g.rows, g.cols, start, None);
+            t0.elapsed().as_secs_f64() * 1e3
+        })
+        .collect();
+    ms.sort_by(f64::total_cmp);
+    ms[ms.len() / 2]
 }
 
 fn default_runs(n: usize) -> usize {
@@ -101,7 +124,7 @@ fn run() -> Result<(), String> {
             .unwrap_or(f64::NAN)
     };
     println!(
-        "{:<10} {:>5} | {:>9} {:>9} {:>9} | {:>10} {:>10} | {:>9} {:>9} | {:>8} {:>9}",
+        "{:<10} {:>5} | {:>9} {:>9} {:>9} | {:>10} {:>10} | {:>9} {:>9} | {:>8} {:>10} | {:>8} {:>9}",
         "grid",
         "runs",
         "ours wall",
@@ -111,6 +134,8 @@ fn run() -> Result<(), String> {
         "skfmm cpu",
         "x (wall)",
         "x (cpu)",
+        "flood",
+        "ours/flood",
         "max err",
         "mean err"
     );
@@ -143,8 +168,9 @@ fn run() -> Result<(), String> {
         let c: serde_json::Value = serde_json::from_str(&cmp).map_err(|e| e.to_string())?;
         let (wall, cpu) = (sk(name, "wall"), sk(name, "cpu"));
         let ours_cpu = t.cpu_mean_ms.unwrap_or(f64::NAN);
+        let flood = time_flood(&g, runs);
         println!(
-            "{:<10} {:>5} | {:>9.2} {:>9.2} {:>9.2} | {:>10.2} {:>10.2} | {:>8.1}x {:>8.1}x | {:>8.4} {:>9.5}",
+            "{:<10} {:>5} | {:>9.2} {:>9.2} {:>9.2} | {:>10.2} {:>10.2} | {:>8.1}x {:>8.1}x | {:>8.2} {:>9.1}x | {:>8.4} {:>9.5}",
             name,
             runs,
             t.median_ms,
@@ -154,12 +180,14 @@ fn run() -> Result<(), String> {
             cpu,
             wall / t.median_ms,
             cpu / ours_cpu,
+            flood,
+            t.median_ms / flood,
             c["max_abs_err"].as_f64().unwrap_or(f64::NAN),
             c["mean_abs_err"].as_f64().unwrap_or(f64::NAN),
         );
     }
     println!(
-        "# ms, one thread: wall = median of runs; ours cpu = mean thread CPU; skfmm cpu = median thread CPU; x = skfmm / ours"
+        "# ms, one thread: wall = median of runs; ours cpu = mean thread CPU; skfmm cpu = median thread CPU; x = skfmm / ours; flood = median wall of a breadth-first flood of the same cells"
     );
     println!(
         "# errors vs scikit-fmm order 2 on reachable cells, in cells; files in {}",

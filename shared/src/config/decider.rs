@@ -21,6 +21,11 @@ pub struct DeciderConfig {
     /// opening does not outrank a door much nearer. Off: 2.5 m won 7 episodes on tuning
     /// buildings 0..32 but lost 2 on 32..64 and 3 on val (docs/evaluation.md), so noise.
     pub frontier_size_cap_m: f32,
+    /// Metres of way one radian of turning counts as in a frontier's score: the turn from the
+    /// robot's heading to the way to the frontier (its bearing 1 m along), charged at alpha
+    /// like D. 0: turns not counted. A lockstep turn of 30 degrees takes one step, as long as a
+    /// 0.25 m step forward: 0.477 m/rad.
+    pub frontier_turn_m_per_rad: f32,
     /// Turn this far on the spot before exploring, at the start of an episode (360 minus the
     /// camera's field of view sees all around); 0: set off at once.
     pub look_around_deg: f32,
@@ -99,6 +104,7 @@ impl Default for DeciderConfig {
             alpha: 5.0,
             frontier_pocket_m2: 1.0,
             frontier_size_cap_m: 0.0,
+            frontier_turn_m_per_rad: 0.0,
             look_around_deg: 300.0,
             look_on_new_floor: true,
             down_tilt_deg: -30.0,
@@ -311,6 +317,12 @@ impl DeciderConfig {
         p.range(
             "decider.frontier_size_cap_m",
             self.frontier_size_cap_m as f64,
+            0.0,
+            100.0,
+        );
+        p.range(
+            "decider.frontier_turn_m_per_rad",
+            self.frontier_turn_m_per_rad as f64,
             0.0,
             100.0,
         );

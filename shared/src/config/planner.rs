@@ -41,6 +41,12 @@ pub struct PlannerConfig {
     /// beside it, where its bearing can fall between two whole turns; forgetting collision
     /// marks when boxed in keeps such an agent moving on its own.
     pub aim_within_deg: f32,
+    /// Lockstep: while walking, keep stepping forward until the aim is this far off the
+    /// heading (the dead band when turning is 15 degrees, half a turn). A way between two
+    /// headings of the 30 degree lattice otherwise costs a turn each way per step or two (left,
+    /// forward, right, forward). 15 = no hysteresis. 20 won 17 more episodes than 15 of 320 on
+    /// tuning buildings 0..64 (25: 4 of 160), `docs/evaluation-history.md`, stop 41.
+    pub walk_deadband_deg: f32,
     /// Lockstep: STOP at an object goal from up to this far when no step brings the agent
     /// nearer (it stands as close as the inflated map lets it).
     pub stall_stop_m: f32,
@@ -88,6 +94,7 @@ impl Default for PlannerConfig {
             clearance_cost_weight: 1.0,
             aim_m: 1.0,
             aim_within_deg: 180.0,
+            walk_deadband_deg: 20.0,
             stall_stop_m: 0.5,
             approach_stop_m: 1.05,
             body_step: true,
@@ -147,6 +154,12 @@ impl PlannerConfig {
             self.aim_within_deg as f64,
             0.0,
             180.0,
+        );
+        p.range(
+            "planner.walk_deadband_deg",
+            self.walk_deadband_deg as f64,
+            15.0,
+            60.0,
         );
         p.range("planner.stall_stop_m", self.stall_stop_m as f64, 0.0, 2.0);
         p.range(
