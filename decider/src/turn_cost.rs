@@ -1,22 +1,11 @@
-//! The turn a frontier costs before the walk to it starts. The frontier score S = B - alpha * D
-//! counts the metres of way, not the turn to face that way, and in lockstep about half of all
-//! steps are turns, most of them to face a newly picked frontier goal
-//! (`docs/evaluation-history.md`, "fewer turns").
+//! The turn a frontier costs before the walk to it starts (`decider.frontier_turn_m_per_rad`).
+//! The frontier score S = B - alpha * D counts the metres of way, not the turn to face that way.
+//! Counting it moved neither SR nor the share of turns on tuning buildings, so it is off by
+//! default: the turns come from walking between two lattice headings, not from which frontier
+//! is picked (`docs/evaluation-history.md`, stop 41).
 
 use mfnp_planner::fmm::FastMarcher;
-use mfnp_planner::local_policy::wrap;
-
-/// The 8 neighbours, diagonals included, so the descent follows the way, not a staircase.
-const NEIGHBOURS: [(isize, isize); 8] = [
-    (-1, 0),
-    (1, 0),
-    (0, -1),
-    (0, 1),
-    (-1, -1),
-    (-1, 1),
-    (1, -1),
-    (1, 1),
-];
+use mfnp_planner::local_policy::{wrap, NEIGHBOURS_8};
 
 /// Bearing, radians in the map's convention (atan2(d_row, d_col), as the agent's yaw), of the way
 /// from `agent` to `target` where it is `lead_cells` from the agent, read off `field`: the
@@ -39,7 +28,7 @@ pub fn way_bearing(
         if d <= lead_cells {
             break;
         }
-        let next = NEIGHBOURS
+        let next = NEIGHBOURS_8
             .iter()
             .map(|&(dr, dc)| (r + dr, c + dc))
             .map(|(nr, nc)| (nr, nc, field.distance(nr, nc)))

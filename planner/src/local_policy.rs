@@ -34,6 +34,18 @@ pub enum Action {
     LookDown = 5,
 }
 
+/// The 8 neighbours of a cell, sides first: a descent over them follows a way, not a staircase.
+pub const NEIGHBOURS_8: [(isize, isize); 8] = [
+    (-1, 0),
+    (1, 0),
+    (0, -1),
+    (0, 1),
+    (-1, -1),
+    (-1, 1),
+    (1, -1),
+    (1, 1),
+];
+
 /// Wrap to (-pi, pi].
 pub fn wrap(a: f32) -> f32 {
     let mut r = a % (2.0 * PI);
@@ -566,16 +578,7 @@ pub fn descent_path_point_seen_from(
     let mut len = 0.0f32;
     while len < n as f32 {
         let mut next = None;
-        for (dr, dc) in [
-            (-1, 0),
-            (1, 0),
-            (0, -1),
-            (0, 1),
-            (-1, -1),
-            (-1, 1),
-            (1, -1),
-            (1, 1),
-        ] {
+        for (dr, dc) in NEIGHBOURS_8 {
             let (r, c) = (cur.0 + dr, cur.1 + dc);
             let w = field.distance(r, c);
             if w < v && free_at(trav, rows, cols, r, c) && next.is_none_or(|(bw, _, _)| w < bw) {

@@ -23,8 +23,9 @@ pub struct DeciderConfig {
     pub frontier_size_cap_m: f32,
     /// Metres of way one radian of turning counts as in a frontier's score: the turn from the
     /// robot's heading to the way to the frontier (its bearing 1 m along), charged at alpha
-    /// like D. 0: turns not counted. A lockstep turn of 30 degrees takes one step, as long as a
-    /// 0.25 m step forward: 0.477 m/rad.
+    /// like D. 0: turns not counted (the default: 0.25, 0.477 and 1 m/rad were noise on tuning
+    /// buildings, stop 41). A lockstep turn of 30 degrees takes one step, as long as a 0.25 m
+    /// step forward: 0.477 m/rad.
     pub frontier_turn_m_per_rad: f32,
     /// Turn this far on the spot before exploring, at the start of an episode (360 minus the
     /// camera's field of view sees all around); 0: set off at once.
