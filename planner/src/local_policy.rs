@@ -218,7 +218,8 @@ pub struct Decision {
 pub struct DiscretePolicy {
     pub params: DiscreteParams,
     committed: Option<f32>,
-    /// The last action was a step forward (the walking dead band applies).
+    /// The last action executed was a step forward (the walking dead band applies). The
+    /// caller says what it executed (`executed`): it may override a decision or decide twice.
     walking: bool,
 }
 
@@ -246,27 +247,22 @@ impl DiscretePolicy {
         pose: Pose2,
         goal_is_target: bool,
     ) -> Decision {
-        self.act_with(field, trav, None, pose, goal_is_target)
+        let dec = self.act_with(field, trav, None, pose, goal_is_target);
+        self.executed(dec.action);
+        dec
+    }
+
+    /// The action the agent took after the last decision.
+    pub fn executed(&mut self, action: Action) {
+        self.walking = action == Action::MoveForward;
     }
 
     /// `act`, with the robot's `footprint` for a step along the planned heading that the
     /// inflated map refuses while every heading it allows leads uphill: a passage the inflation
     /// leaves two or three cells wide can lie between two headings of the turn lattice, and
     /// the agent would walk away from it and back for the rest of the episode (val 00277).
+    /// Unlike `act`, the caller reports what the agent did with [`executed`](Self::executed).
     pub fn act_with(
-        &mut self,
-        field: &FastMarcher,
-        trav: &[u8],
-        footprint: Option<Footprint<'_>>,
-        pose: Pose2,
-        goal_is_target: bool,
-    ) -> Decision {
-        let dec = self.decide(field, trav, footprint, pose, goal_is_target);
-        self.walking = dec.action == Action::MoveForward;
-        dec
-    }
-
-    fn decide(
         &mut self,
         field: &FastMarcher,
         trav: &[u8],

@@ -241,6 +241,7 @@ impl Navigator {
             decision = self.decide_discrete(map, goal, pose);
         }
         let action = self.collision.override_action().unwrap_or(decision.action);
+        self.policy.executed(action);
         self.last = Some((action, x, y, map.floor));
         DiscreteOutcome {
             action,

@@ -7,7 +7,7 @@
 //!     [--dir /tmp/mfnp_fmm_bench] [--anchor /work/shared/bench]
 
 use mfnp_planner::fmm::{FastMarcher, SolveOptions};
-use mfnp_planner::fmm_cli::{load_dump, time_solves, write_f32, DumpedGrid};
+use mfnp_planner::fmm_cli::{load_dump, median, time_solves, write_f32, DumpedGrid};
 use mfnp_planner::reach::Reach;
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
@@ -73,8 +73,7 @@ fn time_flood(g: &DumpedGrid, runs: usize) -> f64 {
             t0.elapsed().as_secs_f64() * 1e3
         })
         .collect();
-    ms.sort_by(f64::total_cmp);
-    ms[ms.len() / 2]
+    median(&mut ms)
 }
 
 fn default_runs(n: usize) -> usize {
