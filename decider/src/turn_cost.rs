@@ -48,6 +48,30 @@ pub fn turn_m(yaw: f32, bearing: f32, m_per_rad: f32) -> f32 {
     wrap(bearing - yaw).abs() * m_per_rad
 }
 
+/// What a candidate's score loses to the turn from the agent's heading to its way (the bearing
+/// `lead_cells` along it, where the planner aims), at `alpha` per metre like D.
+#[derive(Debug, Clone, Copy)]
+pub struct TurnCost {
+    /// 0 (the default) switches the term off.
+    pub m_per_rad: f32,
+    pub alpha: f32,
+    pub lead_cells: f32,
+    pub yaw: f32,
+    pub agent: (usize, usize),
+}
+
+impl TurnCost {
+    /// The loss for candidate `cell`, its way read off `field` (the agent's distance field);
+    /// 0 when the term is off, the heading unknown or the way not found.
+    pub fn score_loss(&self, cell: (usize, usize), field: &FastMarcher) -> f32 {
+        if self.m_per_rad <= 0.0 || !self.yaw.is_finite() {
+            return 0.0;
+        }
+        way_bearing(field, self.agent, cell, self.lead_cells)
+            .map_or(0.0, |b| self.alpha * turn_m(self.yaw, b, self.m_per_rad))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -101,5 +125,31 @@ mod tests {
         assert!((turn_m(0.0, PI, 0.5) - PI * 0.5).abs() < 1e-5);
         assert!((turn_m(3.0, -3.0, 1.0) - (2.0 * PI - 6.0)).abs() < 1e-4);
         assert_eq!(turn_m(1.0, 1.0, 0.477), 0.0);
+    }
+
+    #[test]
+    fn the_score_loss_is_the_turn_at_alpha_per_metre_and_off_without_a_heading() {
+        let (fm, agent) = walled();
+        let cost = TurnCost {
+            m_per_rad: 0.5,
+            alpha: 2.0,
+            lead_cells: 2.0,
+            // Facing east; the way north is a quarter turn.
+            yaw: 0.0,
+            agent,
+        };
+        let loss = cost.score_loss((24, 5), &fm);
+        assert!((loss - 2.0 * 0.5 * FRAC_PI_2).abs() < 0.1, "loss {loss}");
+        assert_eq!(cost.score_loss((30, 7), &fm), 0.0, "too near for a way");
+        let off = TurnCost {
+            m_per_rad: 0.0,
+            ..cost
+        };
+        assert_eq!(off.score_loss((24, 5), &fm), 0.0);
+        let no_heading = TurnCost {
+            yaw: f32::NAN,
+            ..cost
+        };
+        assert_eq!(no_heading.score_loss((24, 5), &fm), 0.0);
     }
 }

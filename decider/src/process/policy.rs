@@ -20,6 +20,7 @@ use crate::look_around::LookAround;
 use crate::spent::SpentGoals;
 use crate::stair_policy::{CategorySet, Gate, PSource, StairInputs};
 use crate::target::{TargetDetector, TargetEvent, TargetEvidence, TargetState};
+use crate::turn_cost::TurnCost;
 use crate::Point2;
 
 mod floor_change;
@@ -518,7 +519,13 @@ impl Policy {
         );
         // A frontier over the flight just climbed is no place to go (the planner keeps off it).
         let void = self.void_on(inp.floor);
-        let turn_cost = self.turn_cost(inp, agent);
+        let turn_cost = TurnCost {
+            m_per_rad: self.cfg.frontier_turn_m_per_rad,
+            alpha: self.cfg.frontier.alpha,
+            lead_cells: 1.0 / inp.map.resolution_m,
+            yaw: inp.agent_yaw,
+            agent,
+        };
         let mut cands: Vec<Candidate> = keep
             .into_iter()
             .map(|i| (i, &res.candidates[i]))
@@ -535,7 +542,7 @@ impl Policy {
                 Candidate {
                     id: i as u32,
                     point: w.world(c.row, c.col),
-                    score: c.score - turn_cost((c.row, c.col), &self.scratch.fmm),
+                    score: c.score - turn_cost.score_loss((c.row, c.col), &self.scratch.fmm),
                     objects,
                     explored_fraction,
                 }
@@ -570,27 +577,6 @@ impl Policy {
             // Every candidate's surroundings are mostly explored: the exclusion is meant to pick
             // the next best, not to stop exploring, so take the best by score.
             Selection::None => best_by_score,
-        }
-    }
-
-    /// The score a candidate cell loses to the turn from the agent's heading to its way (the
-    /// bearing 1 m along it, where the planner aims), at alpha per metre like D; 0 when
-    /// `frontier_turn_m_per_rad` is 0.
-    fn turn_cost(
-        &self,
-        inp: &StepInput,
-        agent: (usize, usize),
-    ) -> impl Fn((usize, usize), &mfnp_planner::fmm::FastMarcher) -> f32 {
-        let m_per_rad = self.cfg.frontier_turn_m_per_rad;
-        let alpha = self.cfg.frontier.alpha;
-        let lead_cells = 1.0 / inp.map.resolution_m;
-        let yaw = inp.agent_yaw;
-        move |cell, field| {
-            if m_per_rad <= 0.0 || !yaw.is_finite() {
-                return 0.0;
-            }
-            crate::turn_cost::way_bearing(field, agent, cell, lead_cells)
-                .map_or(0.0, |b| alpha * crate::turn_cost::turn_m(yaw, b, m_per_rad))
         }
     }
 
