@@ -2,7 +2,8 @@
 //! A synthetic floor: explored free floor between two unexplored strips, the agent 1.5 m from
 //! the west one and 3.5 m from the east one, both as long.
 
-use mfnp_decider::process::map_features::MapWindow;
+mod common;
+
 use mfnp_decider::process::policy::{Policy, PolicyConfig, StepInput};
 use mfnp_decider::Point2;
 use mfnp_shared::category;
@@ -41,16 +42,7 @@ fn first_goal(m_per_rad: f32, yaw: f32) -> Point2 {
         episode_id: 1,
         step: 0,
         target: category::OBJECT_BASE + 1,
-        map: MapWindow {
-            cells: &cells,
-            rows: ROWS,
-            cols: COLS,
-            channel_ids: &ids,
-            channels: ids.len(),
-            origin_x: 0.0,
-            origin_y: 0.0,
-            resolution_m: RES,
-        },
+        map: common::window_at_origin(&cells, &ids, ROWS, COLS, RES),
         summary: &summary,
         floor: 0,
         floor_z: 0.0,

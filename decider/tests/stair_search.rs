@@ -4,7 +4,8 @@
 //! beside it at one height: the edge of a flight, too little to be told apart as one). A
 //! variant has the stair cells in the middle of the floor, away from both frontiers.
 
-use mfnp_decider::process::map_features::MapWindow;
+mod common;
+
 use mfnp_decider::process::policy::{GoalOut, Policy, PolicyConfig, StepInput, StepOutput};
 use mfnp_decider::Point2;
 use mfnp_shared::category;
@@ -80,16 +81,7 @@ fn step_at(
         episode_id: 1,
         step,
         target,
-        map: MapWindow {
-            cells: &f.cells,
-            rows: ROWS,
-            cols: COLS,
-            channel_ids: &f.ids,
-            channels: f.ids.len(),
-            origin_x: 0.0,
-            origin_y: 0.0,
-            resolution_m: RES,
-        },
+        map: common::window_at_origin(&f.cells, &f.ids, ROWS, COLS, RES),
         summary: &summary,
         floor: 0,
         floor_z: 0.0,

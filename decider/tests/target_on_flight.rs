@@ -2,7 +2,8 @@
 //! the stairs: through the whole policy step, on a synthetic floor with a flight rising east
 //! (foot at x = 1.5 m) and a bed that comes into view while the robot is on the flight.
 
-use mfnp_decider::process::map_features::MapWindow;
+mod common;
+
 use mfnp_decider::process::policy::{GoalOut, Policy, PolicyConfig, StepInput, StepOutput};
 use mfnp_decider::Point2;
 use mfnp_shared::category;
@@ -56,16 +57,7 @@ fn step(policy: &mut Policy, cells: &[u8], step: u32, robot: &Robot) -> StepOutp
         episode_id: 1,
         step,
         target: BED,
-        map: MapWindow {
-            cells,
-            rows: N,
-            cols: N,
-            channel_ids: &ids,
-            channels: CHANNELS,
-            origin_x: 0.0,
-            origin_y: 0.0,
-            resolution_m: RES,
-        },
+        map: common::window_at_origin(cells, &ids, N, N, RES),
         summary: &summary,
         floor: robot.floor,
         floor_z: robot.floor as f32 * 3.0,
