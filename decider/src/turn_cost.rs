@@ -4,8 +4,9 @@
 //! default: the turns come from walking between two lattice headings, not from which frontier
 //! is picked (`docs/evaluation-history.md`, stop 41).
 
+use mfnp_planner::descent::steepest_step;
 use mfnp_planner::fmm::FastMarcher;
-use mfnp_planner::local_policy::{wrap, NEIGHBOURS_8};
+use mfnp_planner::local_policy::wrap;
 
 /// Bearing, radians in the map's convention (atan2(d_row, d_col), as the agent's yaw), of the way
 /// from `agent` to `target` where it is `lead_cells` from the agent, read off `field`: the
@@ -28,14 +29,8 @@ pub fn way_bearing(
         if d <= lead_cells {
             break;
         }
-        let next = NEIGHBOURS_8
-            .iter()
-            .map(|&(dr, dc)| (r + dr, c + dc))
-            .map(|(nr, nc)| (nr, nc, field.distance(nr, nc)))
-            .filter(|&(_, _, nd)| nd < d)
-            .min_by(|a, b| a.2.total_cmp(&b.2));
-        match next {
-            Some((nr, nc, nd)) => (r, c, d) = (nr, nc, nd),
+        match steepest_step(field, (r, c), d, |_| true) {
+            Some(step) => ((r, c), d) = (step.cell, step.distance),
             None => break,
         }
     }

@@ -11,6 +11,7 @@
 pub mod background;
 pub mod collision;
 pub mod control_loop;
+pub mod descent;
 pub mod field;
 pub mod fmm;
 pub mod fmm_cli;

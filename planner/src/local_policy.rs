@@ -5,6 +5,7 @@
 //! `traversible` is that same map (1 free, 0 inflated obstacle / collision mark). Poses are
 //! in cells: x = column, y = row, heading = atan2(d_row, d_col) (see the crate doc).
 
+use crate::descent::{descent_path_point, descent_path_point_seen_from};
 use crate::fmm::FastMarcher;
 use crate::footprint::Footprint;
 use std::f32::consts::PI;
@@ -34,18 +35,6 @@ pub enum Action {
     LookDown = 5,
 }
 
-/// The 8 neighbours of a cell, sides first: a descent over them follows a way, not a staircase.
-pub const NEIGHBOURS_8: [(isize, isize); 8] = [
-    (-1, 0),
-    (1, 0),
-    (0, -1),
-    (0, 1),
-    (-1, -1),
-    (-1, 1),
-    (1, -1),
-    (1, 1),
-];
-
 /// Wrap to (-pi, pi].
 pub fn wrap(a: f32) -> f32 {
     let mut r = a % (2.0 * PI);
@@ -57,7 +46,7 @@ pub fn wrap(a: f32) -> f32 {
     r
 }
 
-fn free_at(trav: &[u8], rows: usize, cols: usize, r: isize, c: isize) -> bool {
+pub(crate) fn free_at(trav: &[u8], rows: usize, cols: usize, r: isize, c: isize) -> bool {
     r >= 0
         && c >= 0
         && (r as usize) < rows
@@ -540,56 +529,6 @@ pub struct VelocityCommand {
     pub blocked: bool,
     /// Lookahead point (x, y) in cells.
     pub lookahead: Option<(f32, f32)>,
-}
-
-/// Follow the steepest-descent path of `field` up to `n` cells; returns the last cell reached.
-pub fn descent_path_point(
-    field: &FastMarcher,
-    trav: &[u8],
-    start: (isize, isize),
-    n: usize,
-) -> (isize, isize) {
-    descent_path_point_seen_from(field, trav, start, n, None)
-}
-
-/// [`descent_path_point`], stopping before the first path cell that cannot be reached in a
-/// straight line from `eye` (x, y in cells): a lookahead behind a corner would point the robot
-/// at the corner, and the safety check would then hold it there for good. The first path cell
-/// is kept even when hidden, so that the robot still turns the right way.
-pub fn descent_path_point_seen_from(
-    field: &FastMarcher,
-    trav: &[u8],
-    start: (isize, isize),
-    n: usize,
-    eye: Option<(f32, f32)>,
-) -> (isize, isize) {
-    let (rows, cols) = (field.rows(), field.cols());
-    let seen = |(r, c): (isize, isize)| {
-        eye.is_none_or(|(x, y)| {
-            segment_clear(trav, rows, cols, x, y, c as f32 + 0.5, r as f32 + 0.5)
-        })
-    };
-    let mut cur = start;
-    let mut v = field.distance(cur.0, cur.1);
-    let mut len = 0.0f32;
-    while len < n as f32 {
-        let mut next = None;
-        for (dr, dc) in NEIGHBOURS_8 {
-            let (r, c) = (cur.0 + dr, cur.1 + dc);
-            let w = field.distance(r, c);
-            if w < v && free_at(trav, rows, cols, r, c) && next.is_none_or(|(bw, _, _)| w < bw) {
-                next = Some((w, (r, c), if dr != 0 && dc != 0 { 1.414 } else { 1.0 }));
-            }
-        }
-        let Some((w, cell, step)) = next else { break };
-        if len > 0.0 && !seen(cell) {
-            break;
-        }
-        cur = cell;
-        v = w;
-        len += step;
-    }
-    cur
 }
 
 /// Pure pursuit toward a lookahead point on the descent path, within `limits`.
